@@ -1,0 +1,19 @@
+"""OTM core: the occupant trajectory model of Hovey, Kaplan and Piziali, pure
+Python with numpy and scipy. No Qt, no I/O in the model modules.
+
+    from core import load_case, solve
+    result = solve(load_case("case.otm"))
+    for s in result.solutions:
+        print(s.roll_number, s.ejection_speed)
+"""
+
+from .case import Case, CaseError, Occupant, Problem, Rest, Slide, Template, Vehicle, validate
+from .casefile import CaseWarning, load_case, read_case, save_case
+from .result import Band, Candidate, Ejection, Minimum, Result, Solution, TemplateRow
+from .solutions import solve
+
+__all__ = [
+    "Band", "Candidate", "Case", "CaseError", "CaseWarning", "Ejection", "Minimum",
+    "Occupant", "Problem", "Rest", "Result", "Slide", "Solution", "Template", "TemplateRow",
+    "Vehicle", "load_case", "read_case", "save_case", "solve", "validate",
+]

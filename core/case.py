@@ -1,0 +1,297 @@
+"""A case: one rollover, one ejected occupant; frozen values in SI and radians.
+
+A :class:`Case` is the whole document. It is built by the file readers, by
+the GUI's undo commands (``dataclasses.replace``) or by a script, and never
+changed in place. :func:`validate` lists every problem it has, each naming
+the template point or the field and what is wrong; :func:`check` raises
+:class:`CaseError` with that list.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from .units import UNIT_NAMES, US, Quantity, UnitSystem, tidy, unit_system
+
+PathModel = Literal["interpolated", "polyline"]
+PathInput = Literal["ds_y", "xy"]
+Portal = Literal["leading", "trailing"]
+
+PATH_MODELS = ("interpolated", "polyline")
+PATH_INPUTS = ("ds_y", "xy")
+PORTALS = ("leading", "trailing")
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong with a case.
+
+    ``where`` names the place as a user sees it: ``"vehicle.drag_factor"``,
+    ``"template 3, ds"`` (templates are numbered from 0 like Table 1's
+    points) or ``"file"``. ``row`` and ``field`` let a table find the cell.
+    """
+
+    where: str
+    message: str
+    row: int | None = None
+    field: str | None = None
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.message}"
+
+
+class CaseError(Exception):
+    """A case that cannot be read or solved; ``problems`` lists every reason."""
+
+    def __init__(self, problems: list[Problem], source: str | None = None) -> None:
+        self.problems = list(problems)
+        self.source = source
+        super().__init__(self.describe())
+
+    def describe(self) -> str:
+        """All problems, one per line, prefixed with the file if known."""
+        prefix = f"{self.source}: " if self.source else ""
+        return "\n".join(prefix + str(p) for p in self.problems)
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """The vehicle's parameters (Eqs 1–10).
+
+    drag_factor : μ of Eqs 1–5 [-], > 0
+    cg_height : height of the centre of mass above the ground, z0 [m]
+    initial_roll_rate, initial_yaw_rate : θ̇ and ψ̇ at the first template [rad/s]
+    scale_roll_rate : apply κ of Eq 10
+    path_model : "interpolated" (α piecewise linear in time, Eqs 6–9) or
+        "polyline" (α constant along each path line)
+    """
+
+    drag_factor: float
+    cg_height: float
+    initial_roll_rate: float = 0.0
+    initial_yaw_rate: float = 0.0
+    scale_roll_rate: bool = True
+    path_model: str = "interpolated"
+
+
+@dataclass(frozen=True)
+class Template:
+    """One vehicle template on the scene diagram.
+
+    ds : arc length from the previous template [m] (``path_input`` "ds_y";
+        0 for the first); None where the case gives positions
+    x : CG position along e_F1 [m] (``path_input`` "xy"); None for "ds_y"
+    y : CG position along e_F2 (left) [m]
+    roll : roll angle θ [rad], negative for a left-side-leading roll
+    yaw : yaw angle ψ [rad], counter-clockwise from above
+    """
+
+    y: float
+    roll: float
+    yaw: float
+    ds: float | None = None
+    x: float | None = None
+
+
+@dataclass(frozen=True)
+class Occupant:
+    """The occupant in the vehicle frame (Eq 11) and how they leave it.
+
+    chi : χ, fore–aft position from the CG, forward + [m]
+    rho, phi : ρ [m] and φ [rad] in the e_V2–e_V3 plane, φ from e_V2 (left)
+        towards e_V3 (roof)
+    chi_dot : χ̇, fore–aft speed relative to the vehicle (Eq 16) [m/s]
+    gamma : γ, distance travelled inside the vehicle to the portal (Eq 30) [m]
+    portal : "leading" (Eq 27) or "trailing" (Eq 28)
+    """
+
+    chi: float
+    rho: float
+    phi: float
+    chi_dot: float = 0.0
+    gamma: float = 0.6096
+    portal: str = "leading"
+
+    @property
+    def lateral(self) -> float:
+        """Seat offset to the left of the CG [m] (ρ cos φ)."""
+        return self.rho * math.cos(self.phi)
+
+    @property
+    def height(self) -> float:
+        """Seat offset above the CG [m] (ρ sin φ)."""
+        return self.rho * math.sin(self.phi)
+
+
+def seat_from_offsets(lateral: float, height: float) -> tuple[float, float]:
+    """ρ [m] and φ [rad] of a seat given left [m] and up [m] offsets from the CG."""
+    return math.hypot(lateral, height), math.atan2(height, lateral)
+
+
+@dataclass(frozen=True)
+class Slide:
+    """The occupant–ground friction range of Eq 38 [-]."""
+
+    mu_min: float
+    mu_max: float
+
+
+@dataclass(frozen=True)
+class Rest:
+    """The occupant's point of rest [m] and the match radius [m]."""
+
+    x: float
+    y: float
+    tolerance: float = 0.6096
+
+
+@dataclass(frozen=True)
+class Case:
+    """One rollover and one ejected occupant, in SI and radians.
+
+    ``units`` is how the case is shown and written ("us" or "si"); it does
+    not change any value. ``uncertainty`` is the case file's optional block,
+    kept as read (in the case's units).
+    """
+
+    vehicle: Vehicle
+    templates: tuple[Template, ...]
+    occupant: Occupant
+    slide: Slide
+    rest: Rest
+    title: str = ""
+    units: str = "us"
+    path_input: str = "ds_y"
+    uncertainty: dict[str, Any] | None = field(default=None, compare=True)
+
+
+def _show(system: UnitSystem, value: float, quantity: Quantity) -> str:
+    """``value`` [SI] as the user typed it, with its unit."""
+    label = system.label(quantity)
+    shown = f"{tidy(system.from_si(value, quantity), 6):g}"
+    return f"{shown} {label}" if label else shown
+
+
+def _finite(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def validate(case: Case) -> list[Problem]:
+    """Every problem of ``case`` that keeps it from being solved, in order."""
+    problems: list[Problem] = []
+    shown = unit_system(case.units) if case.units in UNIT_NAMES else US
+
+    def need(where: str, value: object, positive: bool = False, nonneg: bool = False,
+             row: int | None = None, fld: str | None = None,
+             quantity: Quantity = "none") -> bool:
+        if not _finite(value):
+            problems.append(Problem(where, f"{value!r} is not a finite number", row, fld))
+            return False
+        assert isinstance(value, (int, float))
+        if positive and value <= 0:
+            problems.append(Problem(
+                where, f"must be greater than 0 (is {_show(shown, value, quantity)})", row, fld))
+            return False
+        if nonneg and value < 0:
+            problems.append(Problem(
+                where, f"must not be negative (is {_show(shown, value, quantity)})", row, fld))
+            return False
+        return True
+
+    v = case.vehicle
+    need("vehicle.drag_factor", v.drag_factor, positive=True)
+    need("vehicle.cg_height", v.cg_height, positive=True, quantity="length")
+    need("vehicle.initial_roll_rate", v.initial_roll_rate)
+    need("vehicle.initial_yaw_rate", v.initial_yaw_rate)
+    if not isinstance(v.scale_roll_rate, bool):
+        problems.append(Problem("vehicle.scale_roll_rate", "must be true or false"))
+    if v.path_model not in PATH_MODELS:
+        problems.append(Problem("vehicle.path_model",
+                                f"{v.path_model!r} is not one of {', '.join(PATH_MODELS)}"))
+    if case.units not in ("us", "si"):
+        problems.append(Problem("units", f"{case.units!r} is not 'us' or 'si'"))
+    if case.path_input not in PATH_INPUTS:
+        problems.append(Problem("path_input",
+                                f"{case.path_input!r} is not one of {', '.join(PATH_INPUTS)}"))
+    _validate_templates(case, problems, need, shown)
+
+    o = case.occupant
+    need("occupant.chi", o.chi)
+    need("occupant.rho", o.rho, nonneg=True, quantity="length")
+    need("occupant.phi", o.phi)
+    need("occupant.chi_dot", o.chi_dot)
+    need("occupant.gamma", o.gamma, positive=True, quantity="length")
+    if o.portal not in PORTALS:
+        problems.append(Problem("occupant.portal",
+                                f"{o.portal!r} is not one of {', '.join(PORTALS)}"))
+
+    s = case.slide
+    ok_min = need("slide.mu_min", s.mu_min, positive=True)
+    ok_max = need("slide.mu_max", s.mu_max, positive=True)
+    if ok_min and ok_max and s.mu_min > s.mu_max:
+        problems.append(Problem("slide.mu_min",
+                                f"must not exceed slide.mu_max ({s.mu_min:g} > {s.mu_max:g})"))
+    need("rest.x", case.rest.x)
+    need("rest.y", case.rest.y)
+    need("rest.tolerance", case.rest.tolerance, positive=True, quantity="length")
+    return problems
+
+
+def _validate_templates(case: Case, problems: list[Problem], need: Any,
+                        shown: UnitSystem) -> None:
+    temps = case.templates
+    if len(temps) < 2:
+        problems.append(Problem("templates",
+                                f"at least two templates are needed (trip and rest); has {len(temps)}"))
+    xy = case.path_input == "xy"
+    for i, tp in enumerate(temps):
+        here = f"template {i}"
+        ok_y = need(f"{here}, y", tp.y, row=i, fld="y")
+        need(f"{here}, roll", tp.roll, row=i, fld="roll")
+        need(f"{here}, yaw", tp.yaw, row=i, fld="yaw")
+        if xy:
+            if tp.x is None:
+                problems.append(Problem(f"{here}, x", "is missing", i, "x"))
+                continue
+            ok_x = need(f"{here}, x", tp.x, row=i, fld="x")
+            if i > 0 and ok_x and ok_y:
+                prev = temps[i - 1]
+                if (prev.x is not None and _finite(prev.x) and _finite(prev.y)
+                        and math.hypot(tp.x - prev.x, tp.y - prev.y) <= 0.0):  # type: ignore[operator]
+                    problems.append(Problem(f"{here}, x",
+                                            f"same position as template {i - 1}; "
+                                            "templates must be apart", i, "x"))
+            continue
+        if tp.ds is None:
+            problems.append(Problem(f"{here}, ds", "is missing", i, "ds"))
+            continue
+        if not need(f"{here}, ds", tp.ds, row=i, fld="ds"):
+            continue
+        if i == 0:
+            if tp.ds != 0:
+                problems.append(Problem(f"{here}, ds",
+                                        "the first template is the trip point: ds must be 0 "
+                                        f"(is {_show(shown, tp.ds, 'length')})", 0, "ds"))
+            continue
+        if tp.ds <= 0:
+            problems.append(Problem(f"{here}, ds",
+                                    f"must be greater than 0 (is {_show(shown, tp.ds, 'length')})",
+                                    i, "ds"))
+            continue
+        prev_y = temps[i - 1].y
+        if ok_y and _finite(prev_y) and abs(tp.y - prev_y) > tp.ds * (1 + 1e-12):
+            problems.append(Problem(
+                f"{here}, y",
+                f"moves {_show(shown, abs(tp.y - prev_y), 'length')} sideways from template "
+                f"{i - 1} in only {_show(shown, tp.ds, 'length')} of path "
+                "(|Δy| must not exceed Δs)", i, "y"))
+
+
+def check(case: Case) -> Case:
+    """Return ``case`` if it can be solved, else raise :class:`CaseError`."""
+    problems = validate(case)
+    if problems:
+        raise CaseError(problems)
+    return case

@@ -1,0 +1,404 @@
+"""Reading and writing ``.otm`` case files (JSON, UTF-8; interfaces.md §1).
+
+A file holds values in its own ``units`` ("us": ft, ft/s; "si": m, m/s),
+angles in degrees and roll angles in roll numbers; a :class:`~core.case.Case`
+holds SI and radians. Reading collects every problem before it gives up
+(:class:`~core.case.CaseError`); an unknown field is a warning, never
+silently dropped. Writing is atomic: a temporary file beside the target,
+flushed to disk, then renamed over it, so a failed save leaves the old file.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from .case import (
+    PATH_INPUTS,
+    PATH_MODELS,
+    PORTALS,
+    Case,
+    CaseError,
+    Occupant,
+    Problem,
+    Rest,
+    Slide,
+    Template,
+    Vehicle,
+    seat_from_offsets,
+    validate,
+)
+from .units import FOOT, UNIT_NAMES, Quantity, UnitSystem, tidy, unit_system
+
+FORMAT = "otm-case"
+VERSION = 1
+MAX_FILE_BYTES = 20 * 1024 * 1024
+
+_DEFAULT_GAMMA = 2.0 * FOOT  # [m], the paper's nominal γ
+_DEFAULT_TOLERANCE = 2.0 * FOOT  # [m]
+_DEFAULT_TOLERANCE_SI = 0.6  # [m]
+
+_TOP_FIELDS = {"format", "version", "title", "units", "vehicle", "path_input", "templates",
+               "occupant", "slide", "rest", "uncertainty"}
+_VEHICLE_FIELDS = {"drag_factor", "cg_height", "initial_roll_rate", "initial_yaw_rate",
+                   "scale_roll_rate", "path_model"}
+_OCCUPANT_FIELDS = {"chi", "rho", "phi", "lateral", "height", "chi_dot", "gamma", "portal"}
+_TEMPLATE_FIELDS = {"ds", "x", "y", "roll", "yaw"}
+
+
+class CaseWarning(UserWarning):
+    """Something in a case file that was read but not understood."""
+
+
+class _Reader:
+    """Pulls typed values out of parsed JSON, noting every problem and warning."""
+
+    def __init__(self, system: UnitSystem) -> None:
+        self.system = system
+        self.problems: list[Problem] = []
+        self.warnings: list[str] = []
+
+    def problem(self, where: str, message: str, row: int | None = None,
+                field: str | None = None) -> None:
+        self.problems.append(Problem(where, message, row, field))
+
+    def section(self, data: dict[str, Any], name: str) -> dict[str, Any]:
+        value = data.get(name)
+        if value is None:
+            self.problem(name, "is missing")
+            return {}
+        if not isinstance(value, dict):
+            self.problem(name, f"must be an object {{...}}, not {_kind(value)}")
+            return {}
+        return value
+
+    def unknown(self, data: dict[str, Any], known: set[str], where: str) -> None:
+        for key in data:
+            if key not in known:
+                self.warnings.append(f"{where}{key}: unknown field, ignored")
+
+    def number(self, data: dict[str, Any], key: str, where: str, quantity: Quantity,
+               default: float | None = None, row: int | None = None) -> float:
+        """The SI value of ``data[key]``; NaN (and a problem) if it is unusable."""
+        if key not in data or data[key] is None:
+            if default is not None:
+                return default
+            self.problem(where, "is missing", row, key)
+            return math.nan
+        value = data[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            self.problem(where, f"{_show(value)} is not a number", row, key)
+            return math.nan
+        if not math.isfinite(value):
+            self.problem(where, f"{value} is not a finite number", row, key)
+            return math.nan
+        return self.system.to_si(float(value), quantity)
+
+    def choice(self, data: dict[str, Any], key: str, where: str, options: tuple[str, ...],
+               default: str) -> str:
+        value = data.get(key, default)
+        if value not in options:
+            self.problem(where, f"{_show(value)} is not one of {', '.join(options)}")
+            return default
+        return str(value)
+
+    def flag(self, data: dict[str, Any], key: str, where: str, default: bool) -> bool:
+        value = data.get(key, default)
+        if not isinstance(value, bool):
+            self.problem(where, f"{_show(value)} must be true or false")
+            return default
+        return value
+
+
+def _kind(value: object) -> str:
+    return {list: "a list", str: "a string", dict: "an object"}.get(type(value), _show(value))
+
+
+def _show(value: object) -> str:
+    text = json.dumps(value, ensure_ascii=False) if _jsonable(value) else repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _jsonable(value: object) -> bool:
+    try:
+        json.dumps(value)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def case_from_dict(data: object, source: str | None = None) -> tuple[Case, list[str]]:
+    """A case and its warnings from parsed JSON; raises CaseError with every problem."""
+    if not isinstance(data, dict):
+        raise CaseError([Problem("file", f"must hold one JSON object, not {_kind(data)}")], source)
+    early = _Reader(unit_system("us"))
+    if data.get("format") != FORMAT:
+        early.problem("format", f"{_show(data.get('format'))} is not \"{FORMAT}\"; "
+                      "this is not an OTM case file")
+    if data.get("version") != VERSION:
+        early.problem("version", f"{_show(data.get('version'))} is not supported; "
+                      f"this program reads version {VERSION}")
+    units = data.get("units")
+    if units not in UNIT_NAMES:
+        early.problem("units", "is missing" if units is None
+                      else f"{_show(units)} is not \"us\" or \"si\"")
+        units = "us"
+    r = _Reader(unit_system(str(units)))
+    r.problems, r.warnings = early.problems, early.warnings
+    r.unknown(data, _TOP_FIELDS, "")
+
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        r.problem("title", f"{_show(title)} must be text")
+        title = ""
+
+    veh = r.section(data, "vehicle")
+    r.unknown(veh, _VEHICLE_FIELDS, "vehicle.")
+    vehicle = Vehicle(
+        drag_factor=r.number(veh, "drag_factor", "vehicle.drag_factor", "none"),
+        cg_height=r.number(veh, "cg_height", "vehicle.cg_height", "length"),
+        initial_roll_rate=r.number(veh, "initial_roll_rate", "vehicle.initial_roll_rate",
+                                   "rate", 0.0),
+        initial_yaw_rate=r.number(veh, "initial_yaw_rate", "vehicle.initial_yaw_rate",
+                                  "rate", 0.0),
+        scale_roll_rate=r.flag(veh, "scale_roll_rate", "vehicle.scale_roll_rate", True),
+        path_model=r.choice(veh, "path_model", "vehicle.path_model", PATH_MODELS,
+                            "interpolated"),
+    )
+    path_input = r.choice(data, "path_input", "path_input", PATH_INPUTS, "ds_y")
+    templates = _templates(r, data.get("templates"), path_input)
+
+    occ = r.section(data, "occupant")
+    r.unknown(occ, _OCCUPANT_FIELDS, "occupant.")
+    occupant = _occupant(r, occ)
+
+    sl = r.section(data, "slide")
+    r.unknown(sl, {"mu_min", "mu_max"}, "slide.")
+    slide = Slide(mu_min=r.number(sl, "mu_min", "slide.mu_min", "none"),
+                  mu_max=r.number(sl, "mu_max", "slide.mu_max", "none"))
+    rs = r.section(data, "rest")
+    r.unknown(rs, {"x", "y", "tolerance"}, "rest.")
+    tol_default = _DEFAULT_TOLERANCE if units == "us" else _DEFAULT_TOLERANCE_SI
+    rest = Rest(x=r.number(rs, "x", "rest.x", "length"),
+                y=r.number(rs, "y", "rest.y", "length"),
+                tolerance=r.number(rs, "tolerance", "rest.tolerance", "length", tol_default))
+    uncertainty = data.get("uncertainty")
+    if uncertainty is not None and not isinstance(uncertainty, dict):
+        r.problem("uncertainty", f"must be an object {{...}}, not {_kind(uncertainty)}")
+        uncertainty = None
+
+    case = Case(vehicle=vehicle, templates=tuple(templates), occupant=occupant, slide=slide,
+                rest=rest, title=title, units=str(units), path_input=path_input,
+                uncertainty=uncertainty)
+    if not r.problems:
+        r.problems.extend(validate(case))
+    if r.problems:
+        raise CaseError(r.problems, source)
+    return case, r.warnings
+
+
+def _templates(r: _Reader, rows: object, path_input: str) -> list[Template]:
+    if rows is None:
+        r.problem("templates", "is missing")
+        return []
+    if not isinstance(rows, list):
+        r.problem("templates", f"must be a list [...], not {_kind(rows)}")
+        return []
+    out = []
+    lead = "x" if path_input == "xy" else "ds"
+    for i, row in enumerate(rows):
+        here = f"template {i}"
+        if not isinstance(row, dict):
+            r.problem(here, f"must be an object {{...}}, not {_kind(row)}", i)
+            continue
+        r.unknown(row, _TEMPLATE_FIELDS, f"template {i}: ")
+        first = r.number(row, lead, f"{here}, {lead}", "length", row=i)
+        out.append(Template(
+            y=r.number(row, "y", f"{here}, y", "length", row=i),
+            roll=r.number(row, "roll", f"{here}, roll", "roll", row=i),
+            yaw=r.number(row, "yaw", f"{here}, yaw", "angle", row=i),
+            ds=first if lead == "ds" else None,
+            x=first if lead == "x" else None,
+        ))
+    return out
+
+
+def _occupant(r: _Reader, occ: dict[str, Any]) -> Occupant:
+    chi = r.number(occ, "chi", "occupant.chi", "length")
+    polar = "rho" in occ or "phi" in occ
+    offsets = "lateral" in occ or "height" in occ
+    if polar and offsets:
+        r.problem("occupant", "give the seat either as rho and phi or as lateral and height, "
+                  "not both")
+    if offsets and not polar:
+        lateral = r.number(occ, "lateral", "occupant.lateral", "length")
+        height = r.number(occ, "height", "occupant.height", "length")
+        rho, phi = seat_from_offsets(lateral, height)
+    elif polar:
+        rho = r.number(occ, "rho", "occupant.rho", "length")
+        phi = r.number(occ, "phi", "occupant.phi", "angle")
+    else:
+        r.problem("occupant.rho", "is missing (give rho and phi, or lateral and height)")
+        rho = phi = math.nan
+    return Occupant(
+        chi=chi, rho=rho, phi=phi,
+        chi_dot=r.number(occ, "chi_dot", "occupant.chi_dot", "speed", 0.0),
+        gamma=r.number(occ, "gamma", "occupant.gamma", "length", _DEFAULT_GAMMA),
+        portal=r.choice(occ, "portal", "occupant.portal", PORTALS, "leading"),
+    )
+
+
+def parse_case(text: str, source: str | None = None) -> tuple[Case, list[str]]:
+    """A case and its warnings from the text of a ``.otm`` file."""
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise CaseError([Problem(f"line {exc.lineno}, column {exc.colno}",
+                                 f"not valid JSON: {exc.msg}")], source) from None
+    except ValueError as exc:
+        raise CaseError([Problem("file", str(exc))], source) from None
+    return case_from_dict(data, source)
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a number a case file may hold")
+
+
+def read_case(path: str | os.PathLike[str]) -> tuple[Case, list[str]]:
+    """Read a ``.otm`` file: the case and the warnings about it.
+
+    Raises CaseError naming the file for a missing, unreadable, oversized or
+    malformed file and for every problem in its content.
+    """
+    source = str(path)
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise CaseError([Problem("file", f"is {size / 1e6:.0f} MB; a case file is at most "
+                                     f"{MAX_FILE_BYTES // 2**20} MB")], source)
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise CaseError([Problem("file", "does not exist")], source) from None
+    except IsADirectoryError:
+        raise CaseError([Problem("file", "is a folder, not a case file")], source) from None
+    except OSError as exc:
+        raise CaseError([Problem("file", f"cannot be read: {exc.strerror}")], source) from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise CaseError([Problem("file", f"is not UTF-8 text (byte {exc.start})")],
+                        source) from None
+    return parse_case(text, source)
+
+
+def load_case(path: str | os.PathLike[str]) -> Case:
+    """Read a case file; each warning is issued as a :class:`CaseWarning`."""
+    case, notes = read_case(path)
+    for note in notes:
+        warnings.warn(f"{path}: {note}", CaseWarning, stacklevel=2)
+    return case
+
+
+def case_to_dict(case: Case) -> dict[str, Any]:
+    """The case as the JSON object of a ``.otm`` file, in the case's own units."""
+    system = unit_system(case.units)
+
+    def out(value: float, quantity: Quantity) -> float:
+        return tidy(system.from_si(value, quantity))
+
+    v, o = case.vehicle, case.occupant
+    lead = "x" if case.path_input == "xy" else "ds"
+    templates = []
+    for tp in case.templates:
+        first = tp.x if lead == "x" else tp.ds
+        templates.append({lead: out(first if first is not None else math.nan, "length"),
+                          "y": out(tp.y, "length"), "roll": out(tp.roll, "roll"),
+                          "yaw": out(tp.yaw, "angle")})
+    data: dict[str, Any] = {
+        "format": FORMAT,
+        "version": VERSION,
+        "title": case.title,
+        "units": case.units,
+        "vehicle": {
+            "drag_factor": tidy(v.drag_factor),
+            "cg_height": out(v.cg_height, "length"),
+            "initial_roll_rate": out(v.initial_roll_rate, "rate"),
+            "initial_yaw_rate": out(v.initial_yaw_rate, "rate"),
+            "scale_roll_rate": v.scale_roll_rate,
+            "path_model": v.path_model,
+        },
+        "path_input": case.path_input,
+        "templates": templates,
+        "occupant": {
+            "chi": out(o.chi, "length"), "rho": out(o.rho, "length"),
+            "phi": out(o.phi, "angle"), "chi_dot": out(o.chi_dot, "speed"),
+            "gamma": out(o.gamma, "length"), "portal": o.portal,
+        },
+        "slide": {"mu_min": tidy(case.slide.mu_min), "mu_max": tidy(case.slide.mu_max)},
+        "rest": {"x": out(case.rest.x, "length"), "y": out(case.rest.y, "length"),
+                 "tolerance": out(case.rest.tolerance, "length")},
+    }
+    if case.uncertainty is not None:
+        data["uncertainty"] = case.uncertainty
+    return data
+
+
+def format_case(case: Case) -> str:
+    """The text of a ``.otm`` file: indented JSON, one template per line."""
+    data = case_to_dict(case)
+    rows = data.pop("templates")
+    body = json.dumps(data, indent=2, ensure_ascii=False)
+    lines = ",\n".join("    " + json.dumps(row, ensure_ascii=False) for row in rows)
+    block = f'"templates": [\n{lines}\n  ]' if rows else '"templates": []'
+    # Put the templates back after path_input, where a reader expects them.
+    marker = f'"path_input": {json.dumps(data["path_input"])},'
+    return body.replace(marker, f"{marker}\n  {block},", 1) + "\n"
+
+
+def write_atomic(path: str | os.PathLike[str], write: Callable[[Any], None],
+                 binary: bool = False) -> None:
+    """Write a file through ``write(handle)`` so that it is never left half written.
+
+    The data goes to a temporary file in the same folder, is flushed to disk,
+    and only then replaces ``path``. If ``write`` raises, the old file is
+    untouched and the temporary file is removed.
+    """
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) \
+                as handle:
+            write(handle)
+            handle.flush()
+            os.fsync(handle.fileno())
+        if target.exists():
+            os.chmod(tmp, target.stat().st_mode & 0o777)
+        else:
+            os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def save_case(case: Case, path: str | os.PathLike[str]) -> None:
+    """Write ``case`` to ``path`` atomically, as ``.otm`` JSON."""
+    suffix = Path(path).suffix.lower()
+    if suffix == ".xlsx":
+        raise CaseError([Problem("file", "Excel workbooks cannot be written yet; "
+                                 "save as .otm")], str(path))
+    text = format_case(case)
+    write_atomic(path, lambda handle: handle.write(text))

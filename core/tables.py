@@ -1,0 +1,124 @@
+"""Column specifications of Table 1 (templates) and Table 2 (solutions).
+
+One :class:`Column` says for one number its key (the attribute of
+:class:`~core.result.TemplateRow` or :class:`~core.result.Ejection`), its
+symbol and name, what it measures, its decimals and whether a user types it.
+The text output, the GUI's table, the workbook and the report all read these
+lists, so a column is added or changed here only.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .units import Quantity, UnitSystem
+
+
+@dataclass(frozen=True)
+class Column:
+    """One column of a table.
+
+    key : attribute name on the row object; symbol : short header ("Δt");
+    name : what it is, for tooltips and the report; quantity : decides the
+    unit; decimals : digits after the point as the paper prints them;
+    editable : a template input; magnitude : shown without sign (roll
+    numbers and angles in Table 2, as the paper prints them).
+    """
+
+    key: str
+    symbol: str
+    name: str
+    quantity: Quantity
+    decimals: int
+    editable: bool = False
+    magnitude: bool = False
+
+    def header(self, system: UnitSystem) -> str:
+        """Symbol and unit, e.g. ``Δs (ft)``."""
+        unit = system.label(self.quantity)
+        return f"{self.symbol} ({unit})" if unit else self.symbol
+
+    def unit(self, system: UnitSystem) -> str:
+        """The unit's label in ``system`` ("" for pure numbers)."""
+        return system.label(self.quantity)
+
+    def value(self, row: object, system: UnitSystem) -> float:
+        """The row's value in ``system``'s display unit."""
+        raw = float(getattr(row, self.key))
+        shown = system.from_si(raw, self.quantity)
+        return abs(shown) if self.magnitude else shown
+
+    def text(self, row: object, system: UnitSystem) -> str:
+        """The row's value formatted to the column's decimals ("—" if undefined)."""
+        return format_number(self.value(row, system), self.decimals)
+
+
+def format_number(value: float, decimals: int) -> str:
+    """``value`` with ``decimals`` digits, "—" for NaN, never "-0.0"."""
+    if not math.isfinite(value):
+        return "—"
+    text = f"{value:.{decimals}f}"
+    if text.lstrip("-").strip("0.") == "":
+        text = text.lstrip("-")
+    return text
+
+
+TEMPLATE_COLUMNS: tuple[Column, ...] = (
+    Column("point", "#", "template number (0 = trip)", "none", 0),
+    Column("t", "t", "time from trip", "time", 3),
+    Column("dt", "Δt", "time from the previous template", "time", 3),
+    Column("ds", "Δs", "arc length from the previous template", "length", 1, editable=True),
+    Column("x", "x", "CG position along the road (e_F1)", "length", 1, editable=True),
+    Column("y", "y", "CG position to the left (e_F2)", "length", 2, editable=True),
+    Column("speed", "ṡ", "vehicle speed along the path", "road_speed", 1),
+    Column("path_angle", "α", "path angle", "angle", 2),
+    Column("roll", "θ", "roll angle, in rolls", "roll", 2, editable=True),
+    Column("roll_rate", "θ̇", "roll rate (backward difference, before κ)", "rate", 1),
+    Column("yaw", "ψ", "yaw angle", "angle", 1, editable=True),
+    Column("yaw_rate", "ψ̇", "yaw rate (backward difference)", "rate", 1),
+    Column("path_x", "x model", "the model's CG position along e_F1 at t", "length", 1),
+    Column("path_y", "y model", "the model's CG position along e_F2 at t", "length", 1),
+)
+
+TABLE1_KEYS = ("point", "dt", "ds", "y", "speed", "path_angle", "roll", "roll_rate", "yaw",
+               "yaw_rate")
+"""Table 1 of the paper, in its order."""
+
+SOLUTION_COLUMNS: tuple[Column, ...] = (
+    Column("roll", "θ", "roll at ejection, in rolls", "roll", 3, magnitude=True),
+    Column("roll_angle", "θ", "roll angle at ejection", "angle", 0, magnitude=True),
+    Column("vehicle_distance", "s", "vehicle distance from trip along its path", "length", 1),
+    Column("vehicle_speed", "ṡ", "vehicle speed at ejection", "road_speed", 1),
+    Column("launch_angle", "β", "occupant launch angle above horizontal", "angle", 1),
+    Column("ejection_speed", "‖v‖", "occupant ejection speed", "road_speed", 1),
+    Column("vertical_landing_speed", "v_z,land", "occupant vertical landing speed",
+           "road_speed", 1),
+    Column("max_height", "h_max", "occupant maximum height", "length", 2),
+    Column("air_distance", "air", "occupant horizontal distance in the air", "length", 1),
+    Column("slide_distance", "slide", "occupant slide distance at μ*", "length", 1),
+    Column("total_distance", "air+slide", "occupant distance in the air and on the ground",
+           "length", 1),
+    Column("t", "t", "ejection time from trip", "time", 4),
+    Column("mu_slide", "μ*", "occupant–ground friction that best matches the POR", "none", 3),
+    Column("miss", "miss", "distance from the actual POR to the computed POR", "length", 2),
+)
+
+TABLE2_KEYS = ("roll", "roll_angle", "vehicle_distance", "vehicle_speed", "launch_angle",
+               "ejection_speed", "vertical_landing_speed", "max_height", "air_distance",
+               "slide_distance", "total_distance")
+"""Table 2 of the paper, in its order; the rest of SOLUTION_COLUMNS follows it."""
+
+
+def columns(table: tuple[Column, ...], keys: tuple[str, ...]) -> tuple[Column, ...]:
+    """The columns of ``table`` named in ``keys``, in that order."""
+    by_key = {c.key: c for c in table}
+    return tuple(by_key[k] for k in keys)
+
+
+def template_columns(path_input: str) -> tuple[Column, ...]:
+    """Table 1's columns for a case that gives Δs and y, or x and y."""
+    keys = TABLE1_KEYS if path_input != "xy" else (
+        "point", "dt", "x", "y", "ds", "speed", "path_angle", "roll", "roll_rate", "yaw",
+        "yaw_rate")
+    return columns(TEMPLATE_COLUMNS, keys)

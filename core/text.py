@@ -1,0 +1,110 @@
+"""The plain-text report that ``otm solve`` prints: Table 1 and Table 2
+layouts, aligned, in the case's units."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from .result import Result
+from .tables import (
+    SOLUTION_COLUMNS,
+    TEMPLATE_COLUMNS,
+    Column,
+    columns,
+    format_number,
+    template_columns,
+)
+from .units import unit_system
+
+
+def table(cols: Sequence[Column], rows: Sequence[object], system_name: str,
+          footer: Sequence[str] | None = None) -> list[str]:
+    """Right-aligned text columns under two header lines (symbol, unit)."""
+    system = unit_system(system_name)
+    body = [[c.text(r, system) for c in cols] for r in rows]
+    heads = [c.symbol for c in cols]
+    units = [f"({c.unit(system)})" if c.unit(system) else "" for c in cols]
+    if footer is not None:
+        body.append(list(footer))
+    widths = [max(len(x) for x in col) for col in zip(heads, units, *body, strict=True)]
+
+    def line(cells: Sequence[str]) -> str:
+        return "  ".join(cell.rjust(w) for cell, w in zip(cells, widths, strict=True)).rstrip()
+
+    out = [line(heads), line(units), line(["-" * w for w in widths])]
+    out.extend(line(cells) for cells in body)
+    return out
+
+
+def direction_name(direction: float) -> str:
+    """How a reconstructionist names the roll: which side leads."""
+    return "left-side (driver-side) leading" if direction < 0 else \
+        "right-side (passenger-side) leading"
+
+
+def solve_report(result: Result) -> str:
+    """Table 1, the vehicle summary and Table 2 of a solved case, as text."""
+    case, v = result.case, result.vehicle
+    system = unit_system(case.units)
+    length = system.label("length")
+    road = system.label("road_speed")
+
+    def show(value: float, quantity: str, decimals: int) -> str:
+        return format_number(system.from_si(value, quantity), decimals)  # type: ignore[arg-type]
+
+    out = [case.title or "(untitled case)", ""]
+    out.append("Table 1: vehicle templates")
+    cols = template_columns(case.path_input)
+    sigma = ["" for _ in cols]
+    for i, c in enumerate(cols):
+        if c.key == "point":
+            sigma[i] = "Σ"
+        elif c.key == "dt":
+            sigma[i] = show(v.roll_time, "time", 3)
+        elif c.key == "ds":
+            sigma[i] = show(v.roll_distance, "length", 1)
+    out += table(cols, result.templates, case.units, sigma)
+    out.append("")
+    out.append(f"Trip speed {show(v.trip_speed, 'road_speed', 1)} {road}, "
+               f"roll time {show(v.roll_time, 'time', 2)} s, "
+               f"roll distance {show(v.roll_distance, 'length', 1)} {length}, "
+               f"{abs(v.total_roll) / 6.283185307179586:.2f} rolls, "
+               f"{direction_name(v.roll_direction)}.")
+    kappa = (f"roll-rate scale κ = {v.roll_rate_scale_eq10:.5f} (applied)"
+             if case.vehicle.scale_roll_rate else
+             f"roll-rate scale κ = 1 (off; Eq 10 would give {v.roll_rate_scale_eq10:.5f})")
+    out.append(f"{kappa}; path model {case.vehicle.path_model}: the path ends at "
+               f"({show(v.path_end_x, 'length', 1)}, {show(v.path_end_y, 'length', 1)}) "
+               f"{length}, the last template is at ({show(v.rest_x, 'length', 1)}, "
+               f"{show(v.rest_y, 'length', 1)}) {length}.")
+    out.append("")
+    out.append(f"Longitudinal: {len(result.longitudinal_candidates)} candidates in "
+               f"{len(result.longitudinal_bands)} bands; lateral: "
+               f"{len(result.lateral_candidates)} candidates in {len(result.lateral_bands)} bands.")
+    out.append("")
+    tol = show(case.rest.tolerance, "length", 1)
+    n = len(result.solutions)
+    out.append(f"Table 2: ejection solutions ({n}; point of rest "
+               f"({show(case.rest.x, 'length', 1)}, {show(case.rest.y, 'length', 1)}) {length}, "
+               f"tolerance {tol} {length}, μ_slide {case.slide.mu_min:g}–{case.slide.mu_max:g})")
+    if result.solutions:
+        numbered = [("#", str(i + 1)) for i in range(n)]
+        sol_cols = columns(SOLUTION_COLUMNS, tuple(c.key for c in SOLUTION_COLUMNS))
+        lines = table(sol_cols, result.solutions, case.units)
+        pad = max(len(x) for _, x in numbered)
+        prefix = ["#".rjust(pad), "".rjust(pad), "-" * pad] + [x.rjust(pad) for _, x in numbered]
+        out += [f"{p}  {line}" for p, line in zip(prefix, lines, strict=True)]
+        out.append("Roll numbers and angles are magnitudes; "
+                   f"the roll is {direction_name(v.roll_direction)}.")
+    else:
+        out.append("No ejection time brings the occupant within the tolerance of the point of rest.")
+    if result.near_misses:
+        out.append("")
+        best = sorted(result.near_misses, key=lambda m: m.miss)[:3]
+        items = ", ".join(f"{abs(m.roll_number):.2f} rolls (misses by "
+                          f"{show(m.miss, 'length', 1)} {length})" for m in best)
+        out.append(f"Closest rejected minima: {items}.")
+    return "\n".join(out) + "\n"
+
+
+__all__ = ["TEMPLATE_COLUMNS", "direction_name", "solve_report", "table"]
