@@ -175,7 +175,13 @@ def _show(system: UnitSystem, value: float, quantity: Quantity) -> str:
 
 
 def _finite(value: object) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    """Whether ``value`` is a real number within the float range (not bool, NaN or ±inf)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    try:
+        return math.isfinite(value)
+    except OverflowError:  # an int beyond the float range
+        return False
 
 
 def validate(case: Case) -> list[Problem]:
@@ -243,8 +249,8 @@ def _validate_templates(case: Case, problems: list[Problem], need: Any,
                         shown: UnitSystem) -> None:
     temps = case.templates
     if len(temps) < 2:
-        problems.append(Problem("templates",
-                                f"at least two templates are needed (trip and rest); has {len(temps)}"))
+        problems.append(Problem("templates", "at least two templates are needed "
+                                f"(trip and rest); has {len(temps)}"))
     xy = case.path_input == "xy"
     for i, tp in enumerate(temps):
         here = f"template {i}"
@@ -259,7 +265,7 @@ def _validate_templates(case: Case, problems: list[Problem], need: Any,
             if i > 0 and ok_x and ok_y:
                 prev = temps[i - 1]
                 if (prev.x is not None and _finite(prev.x) and _finite(prev.y)
-                        and math.hypot(tp.x - prev.x, tp.y - prev.y) <= 0.0):  # type: ignore[operator]
+                        and math.hypot(tp.x - prev.x, tp.y - prev.y) <= 0.0):
                     problems.append(Problem(f"{here}, x",
                                             f"same position as template {i - 1}; "
                                             "templates must be apart", i, "x"))

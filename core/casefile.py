@@ -17,7 +17,7 @@ import tempfile
 import warnings
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from .case import (
     PATH_INPUTS,
@@ -63,18 +63,36 @@ class _Reader:
         self.system = system
         self.problems: list[Problem] = []
         self.warnings: list[str] = []
+        self.absent: set[str] = set()
+        self.covered: set[str] = set()
 
     def problem(self, where: str, message: str, row: int | None = None,
                 field: str | None = None) -> None:
+        self.covered.add(where)
+        # A missing section was reported once; its fields are not reported again.
+        if where.split(".")[0] in self.absent and "." in where:
+            return
         self.problems.append(Problem(where, message, row, field))
+
+    def cover(self, *wheres: str) -> None:
+        """Note places whose values stand in for a problem already reported."""
+        self.covered.update(wheres)
+
+    def covers(self, where: str) -> bool:
+        """Whether a problem at ``where`` was reported, or stems from one that was.
+
+        ``"template 3, y"`` is covered by ``"template 3"`` (a row that is not an
+        object) and ``"rest.x"`` by a missing ``rest`` section.
+        """
+        return (where in self.covered or where.split(",")[0] in self.covered
+                or where.split(".")[0] in self.absent)
 
     def section(self, data: dict[str, Any], name: str) -> dict[str, Any]:
         value = data.get(name)
-        if value is None:
-            self.problem(name, "is missing")
-            return {}
-        if not isinstance(value, dict):
-            self.problem(name, f"must be an object {{...}}, not {_kind(value)}")
+        if value is None or not isinstance(value, dict):
+            self.problem(name, "is missing" if value is None
+                         else f"must be an object {{...}}, not {_kind(value)}")
+            self.absent.add(name)
             return {}
         return value
 
@@ -95,10 +113,14 @@ class _Reader:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             self.problem(where, f"{_show(value)} is not a number", row, key)
             return math.nan
-        if not math.isfinite(value):
-            self.problem(where, f"{value} is not a finite number", row, key)
+        try:
+            number = float(value)
+        except OverflowError:  # an integer beyond the float range
+            number = math.inf
+        if not math.isfinite(number):
+            self.problem(where, f"{_show(value)} is not a finite number", row, key)
             return math.nan
-        return self.system.to_si(float(value), quantity)
+        return self.system.to_si(number, quantity)
 
     def choice(self, data: dict[str, Any], key: str, where: str, options: tuple[str, ...],
                default: str) -> str:
@@ -117,7 +139,13 @@ class _Reader:
 
 
 def _kind(value: object) -> str:
-    return {list: "a list", str: "a string", dict: "an object"}.get(type(value), _show(value))
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, dict):
+        return "an object"
+    return _show(value)
 
 
 def _show(value: object) -> str:
@@ -192,12 +220,17 @@ def case_from_dict(data: object, source: str | None = None) -> tuple[Case, list[
     if uncertainty is not None and not isinstance(uncertainty, dict):
         r.problem("uncertainty", f"must be an object {{...}}, not {_kind(uncertainty)}")
         uncertainty = None
+    elif uncertainty is not None and _holds_nonfinite(uncertainty):
+        r.problem("uncertainty", "holds NaN or Infinity, which is not a number a case file "
+                  "may hold")
+        uncertainty = None
 
     case = Case(vehicle=vehicle, templates=tuple(templates), occupant=occupant, slide=slide,
                 rest=rest, title=title, units=str(units), path_input=path_input,
                 uncertainty=uncertainty)
-    if not r.problems:
-        r.problems.extend(validate(case))
+    # Every problem at once: the model's checks too, except where a value
+    # only stands in for one already reported (a missing field is not also NaN).
+    r.problems.extend(p for p in validate(case) if not r.covers(p.where))
     if r.problems:
         raise CaseError(r.problems, source)
     return case, r.warnings
@@ -216,6 +249,10 @@ def _templates(r: _Reader, rows: object, path_input: str) -> list[Template]:
         here = f"template {i}"
         if not isinstance(row, dict):
             r.problem(here, f"must be an object {{...}}, not {_kind(row)}", i)
+            # A stand-in keeps the later rows' numbers.
+            out.append(Template(y=math.nan, roll=math.nan, yaw=math.nan,
+                                ds=math.nan if lead == "ds" else None,
+                                x=math.nan if lead == "x" else None))
             continue
         r.unknown(row, _TEMPLATE_FIELDS, f"template {i}: ")
         first = r.number(row, lead, f"{here}, {lead}", "length", row=i)
@@ -240,11 +277,14 @@ def _occupant(r: _Reader, occ: dict[str, Any]) -> Occupant:
         lateral = r.number(occ, "lateral", "occupant.lateral", "length")
         height = r.number(occ, "height", "occupant.height", "length")
         rho, phi = seat_from_offsets(lateral, height)
+        if not (math.isfinite(lateral) and math.isfinite(height)):
+            r.cover("occupant.rho", "occupant.phi")
     elif polar:
         rho = r.number(occ, "rho", "occupant.rho", "length")
         phi = r.number(occ, "phi", "occupant.phi", "angle")
     else:
         r.problem("occupant.rho", "is missing (give rho and phi, or lateral and height)")
+        r.cover("occupant.phi")
         rho = phi = math.nan
     return Occupant(
         chi=chi, rho=rho, phi=phi,
@@ -257,17 +297,31 @@ def _occupant(r: _Reader, occ: dict[str, Any]) -> Occupant:
 def parse_case(text: str, source: str | None = None) -> tuple[Case, list[str]]:
     """A case and its warnings from the text of a ``.otm`` file."""
     try:
-        data = json.loads(text, parse_constant=_reject_constant)
+        # NaN and Infinity are read as floats so that the field holding them is named.
+        data = json.loads(text, parse_constant=float)
     except json.JSONDecodeError as exc:
         raise CaseError([Problem(f"line {exc.lineno}, column {exc.colno}",
                                  f"not valid JSON: {exc.msg}")], source) from None
     except ValueError as exc:
         raise CaseError([Problem("file", str(exc))], source) from None
+    except RecursionError:
+        raise CaseError([Problem("file", "is nested too deeply to be a case file")],
+                        source) from None
     return case_from_dict(data, source)
 
 
-def _reject_constant(name: str) -> float:
-    raise ValueError(f"{name} is not a number a case file may hold")
+def _holds_nonfinite(value: object) -> bool:
+    """Whether parsed JSON holds a NaN or an infinity anywhere."""
+    stack = [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, float) and not math.isfinite(item):
+            return True
+        if isinstance(item, dict):
+            stack.extend(item.values())
+        elif isinstance(item, list):
+            stack.extend(item)
+    return False
 
 
 def read_case(path: str | os.PathLike[str]) -> tuple[Case, list[str]]:
@@ -306,12 +360,47 @@ def load_case(path: str | os.PathLike[str]) -> Case:
     return case
 
 
+def file_value(value: float, quantity: Quantity, system: UnitSystem) -> float:
+    """``value`` [SI] in ``system``'s units as a file holds it: read back, exactly ``value``.
+
+    The tidy number where that reads back exactly (30.1 ft stays 30.1 ft, not
+    30.100000000000001), else the shortest of the neighbouring floats that does,
+    so that a case saved and read again is equal to the one saved. A few SI
+    values have no exact counterpart in feet or degrees (the conversion skips
+    them); such a value is written as the nearest value that has one, so that
+    saving the case read back writes the same text.
+    """
+    exact = _exact_file_value(value, quantity, system)
+    if exact is not None:
+        return exact
+    shown = system.from_si(value, quantity)
+    nearest = _exact_file_value(system.to_si(shown, quantity), quantity, system)
+    return nearest if nearest is not None else tidy(shown)
+
+
+def _exact_file_value(value: float, quantity: Quantity, system: UnitSystem) -> float | None:
+    """The shortest number in ``system``'s units that converts to exactly ``value``."""
+    shown = system.from_si(value, quantity)
+    if not math.isfinite(shown) or shown == 0.0:
+        return shown
+    nice = tidy(shown)
+    if system.to_si(nice, quantity) == value:
+        return nice
+    candidates = [shown]
+    below = above = shown
+    for _ in range(4):
+        below, above = math.nextafter(below, -math.inf), math.nextafter(above, math.inf)
+        candidates += [below, above]
+    hits = [c for c in candidates if system.to_si(c, quantity) == value]
+    return min(hits, key=lambda c: len(repr(c))) if hits else None
+
+
 def case_to_dict(case: Case) -> dict[str, Any]:
     """The case as the JSON object of a ``.otm`` file, in the case's own units."""
     system = unit_system(case.units)
 
     def out(value: float, quantity: Quantity) -> float:
-        return tidy(system.from_si(value, quantity))
+        return file_value(value, quantity, system)
 
     v, o = case.vehicle, case.occupant
     lead = "x" if case.path_input == "xy" else "ds"
@@ -327,7 +416,7 @@ def case_to_dict(case: Case) -> dict[str, Any]:
         "title": case.title,
         "units": case.units,
         "vehicle": {
-            "drag_factor": tidy(v.drag_factor),
+            "drag_factor": out(v.drag_factor, "none"),
             "cg_height": out(v.cg_height, "length"),
             "initial_roll_rate": out(v.initial_roll_rate, "rate"),
             "initial_yaw_rate": out(v.initial_yaw_rate, "rate"),
@@ -341,7 +430,8 @@ def case_to_dict(case: Case) -> dict[str, Any]:
             "phi": out(o.phi, "angle"), "chi_dot": out(o.chi_dot, "speed"),
             "gamma": out(o.gamma, "length"), "portal": o.portal,
         },
-        "slide": {"mu_min": tidy(case.slide.mu_min), "mu_max": tidy(case.slide.mu_max)},
+        "slide": {"mu_min": out(case.slide.mu_min, "none"),
+                  "mu_max": out(case.slide.mu_max, "none")},
         "rest": {"x": out(case.rest.x, "length"), "y": out(case.rest.y, "length"),
                  "tolerance": out(case.rest.tolerance, "length")},
     }
@@ -373,8 +463,8 @@ def write_atomic(path: str | os.PathLike[str], write: Callable[[Any], None],
     target = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     try:
-        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) \
-                as handle:
+        handle: IO[Any] = os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8")
+        with handle:
             write(handle)
             handle.flush()
             os.fsync(handle.fileno())
@@ -402,3 +492,10 @@ def save_case(case: Case, path: str | os.PathLike[str]) -> None:
                                  "save as .otm")], str(path))
     text = format_case(case)
     write_atomic(path, lambda handle: handle.write(text))
+
+
+def read_example() -> tuple[Case, list[str]]:
+    """The bundled example: the paper's case with this project's occupant estimate."""
+    from resources import EXAMPLE, resource
+
+    return parse_case(resource(EXAMPLE).read_text(encoding="utf-8"), "example")

@@ -4,6 +4,8 @@ landing and slide, chained from Eqs 1–38 and vectorised over ejection times.
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -144,3 +146,37 @@ class EjectionModel:
             eject_y=ey, eject_z=ez, vx=vx, vy=vy, vz=vz, admissible=np.asarray(ok),
             max_height=h_max, vz_land=vz_land, air_time=t_air, land_x=ex + dx, land_y=ey + dy,
             slide_energy=slide_energy(vh, vz_land), ux=ux, uy=uy)
+
+
+CHUNK = 16384
+"""Ejection times per block in :func:`rest_points`: small enough that a block's
+temporaries stay in the processor's cache, large enough to amortise numpy's
+per-call cost."""
+
+
+def rest_points(model: EjectionModel, t: ArrayLike, mu_slide: ArrayLike,
+                workers: int | None = None) -> tuple[FloatArray, FloatArray]:
+    """Points of rest (x, y) [m] for many (ejection time [s], μ_slide) pairs.
+
+    The pairs are evaluated in cache-sized blocks, spread over ``workers``
+    threads (default: every core; numpy releases the interpreter lock in its
+    array loops). NaN where no ejection is admissible.
+    """
+    t = np.ravel(np.asarray(t, dtype=float))
+    mu = np.broadcast_to(np.asarray(mu_slide, dtype=float), t.shape).ravel()
+    x = np.empty_like(t)
+    y = np.empty_like(t)
+
+    def block(start: int) -> None:
+        stop = start + CHUNK
+        x[start:stop], y[start:stop] = model.states(t[start:stop]).rest(mu[start:stop])
+
+    starts = range(0, t.size, CHUNK)
+    count = workers or os.cpu_count() or 1
+    if count == 1 or t.size <= CHUNK:
+        for s in starts:
+            block(s)
+    else:
+        with ThreadPoolExecutor(max_workers=count) as pool:
+            list(pool.map(block, starts))
+    return x, y

@@ -9,6 +9,7 @@ A solution is a local minimum of D within the tolerance.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 
 import numpy as np
@@ -75,15 +76,15 @@ def admissible_windows(model: EjectionModel) -> list[tuple[float, float]]:
     if model.rho > model.cg_height:
         a = np.arcsin(model.cg_height / model.rho)
         critical += [np.pi + a - model.phi, 2.0 * np.pi - a - model.phi]
-    edges = [0.0, veh.roll_time]
-    for ta, tb, ra, rb in zip(veh.t[:-1], veh.t[1:], veh.roll[:-1], veh.roll[1:], strict=True):
-        if ra == rb:
-            continue
-        lo, hi = min(ra, rb), max(ra, rb)
-        for c in critical:
-            n = np.arange(np.ceil((lo - c) / (2 * np.pi)), np.floor((hi - c) / (2 * np.pi)) + 1)
-            angles = c + 2.0 * np.pi * n
-            edges.extend(ta + (angles - ra) / (rb - ra) * (tb - ta))
+    ta, tb, ra, rb = veh.t[:-1], veh.t[1:], veh.roll[:-1], veh.roll[1:]
+    lo, hi = np.minimum(ra, rb), np.maximum(ra, rb)
+    turns = np.arange(np.floor((lo.min() - max(critical)) / (2 * np.pi)),
+                      np.ceil((hi.max() - min(critical)) / (2 * np.pi)) + 1)
+    angles = (np.array(critical)[:, None] + 2 * np.pi * turns[None, :]).ravel()
+    # Every (angle, template segment) pair where θ(t) passes the angle.
+    which, k = np.nonzero((angles[:, None] > lo[None, :]) & (angles[:, None] < hi[None, :]))
+    crossings = ta[k] + (angles[which] - ra[k]) / (rb[k] - ra[k]) * (tb[k] - ta[k])
+    edges = np.concatenate([[0.0, veh.roll_time], crossings, veh.t])
     cuts = np.unique(np.clip(edges, 0.0, veh.roll_time))
     mids = 0.5 * (cuts[:-1] + cuts[1:])
     inside = model.admissible(mids)
@@ -248,9 +249,9 @@ def _crossings(model: EjectionModel, case: Case, curves: Curves, runs: list[tupl
     roll_numbers = model.vehicle.roll_number(roots)
     candidates: tuple[list[Candidate], list[Candidate]] = ([], [])
     root_at: tuple[dict[int, float], dict[int, float]] = ({}, {})
-    for i, (k, j), r, n in zip(left, keys, roots.tolist(), roll_numbers.tolist(), strict=True):
+    for at, (k, j), r, n in zip(left, keys, roots.tolist(), roll_numbers.tolist(), strict=True):
         candidates[k].append(Candidate(axis=AXES[k], t=r, roll_number=n, mu_slide=mus[j]))
-        root_at[k][i] = r
+        root_at[k][at] = r
     for c in candidates:
         c.sort(key=lambda c: c.t)
     bands = tuple(_bands(model, t, runs, curve[(k, 0)], curve[(k, 1)], targets[k], root_at[k],
@@ -270,7 +271,7 @@ def _bands(model: EjectionModel, t: FloatArray, runs: list[tuple[int, int]], low
         inside = (lows[a:b] - target) * (highs[a:b] - target) <= 0.0
         cuts = np.flatnonzero(np.diff(inside.astype(np.int8))) + 1
         bounds = np.concatenate([[0], cuts, [b - a]])
-        for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
+        for lo, hi in itertools.pairwise(bounds):
             if not inside[lo]:
                 continue
             start = float(t[a]) if lo == 0 else edge(a + lo - 1)

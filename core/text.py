@@ -97,7 +97,8 @@ def solve_report(result: Result) -> str:
         out.append("Roll numbers and angles are magnitudes; "
                    f"the roll is {direction_name(v.roll_direction)}.")
     else:
-        out.append("No ejection time brings the occupant within the tolerance of the point of rest.")
+        out.append("No ejection time brings the occupant within the tolerance "
+                   "of the point of rest.")
     if result.near_misses:
         out.append("")
         best = sorted(result.near_misses, key=lambda m: m.miss)[:3]

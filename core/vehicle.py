@@ -161,6 +161,7 @@ class VehicleMotion:
         self.kappa = self.kappa_eq10 if v.scale_roll_rate else 1.0
         self.roll_direction = 1.0 if self.roll[-1] >= self.roll[0] else -1.0
         self._dt = np.diff(t)
+        self._inner_t = t[1:-1]
         self._inv_dt = 1.0 / self._dt
         self._table = np.column_stack([self.alpha, self.roll, self.yaw,
                                        self.kappa * self.roll_rate, self.yaw_rate])
@@ -175,7 +176,7 @@ class VehicleMotion:
         Times outside [0, t_f] are clamped to the first or last interval.
         """
         t = np.asarray(t, dtype=float)
-        k = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2)
+        k = np.searchsorted(self._inner_t, t, side="right")
         frac = (t - self.t[k]) * self._inv_dt[k]
         return k, frac
 
@@ -200,6 +201,8 @@ class VehicleMotion:
             x, y = self._spline_position(k, frac)
         parts = (x, y, speed * ca, speed * sa, speed, distance,  # Eqs. (6), (7)
                  roll, yaw, roll_rate, yaw_rate)
+        if len(shape) == 1:
+            return VehicleState(*parts)
         return VehicleState(*(np.ascontiguousarray(p).reshape(shape) for p in parts))
 
     # Eqs 4–5 ---------------------------------------------------------------
@@ -242,9 +245,10 @@ class VehicleMotion:
         counts = np.maximum(1, np.ceil(np.diff(self.t) / _KNOT_SPACING).astype(int))
         self._knot_count = counts.astype(float)
         self._knot_offset = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        tk = np.concatenate([np.linspace(a, b, n + 1)[:-1]
-                             for a, b, n in zip(self.t[:-1], self.t[1:], counts, strict=True)]
-                            + [self.t[-1:]])
+        interval = np.repeat(np.arange(len(counts)), counts)
+        step = np.arange(interval.size) - self._knot_offset[interval]
+        tk = np.concatenate([self.t[interval] + step * (self._dt / counts)[interval],
+                             self.t[-1:]])
         lo, hi = tk[:-1], tk[1:]
         half = 0.5 * (hi - lo)
         nodes = (lo + half)[:, None] + half[:, None] * _GAUSS_NODES[None, :]

@@ -1,0 +1,64 @@
+"""The JSON object that ``otm solve --json`` prints (interfaces.md §2): SI,
+with the unit in every key's name, whatever the case's units."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .result import Band, Candidate, Result
+
+
+def _num(value: float) -> float | None:
+    """JSON has no NaN: an undefined number is null."""
+    return float(value) if math.isfinite(value) else None
+
+
+def _candidate(c: Candidate) -> dict[str, Any]:
+    return {"eject_time_s": c.t, "roll_number": c.roll_number, "mu_slide": c.mu_slide}
+
+
+def _band(b: Band) -> dict[str, Any]:
+    return {"start_s": b.start, "end_s": b.end, "start_roll_number": b.start_roll_number,
+            "end_roll_number": b.end_roll_number}
+
+
+def result_to_json(result: Result) -> dict[str, Any]:
+    """The solved case as plain JSON data."""
+    v = result.vehicle
+    templates = [{
+        "t_s": r.t, "dt_s": r.dt, "ds_m": r.ds, "x_m": r.x, "y_m": r.y, "speed_mps": r.speed,
+        "path_angle_deg": float(np.degrees(r.path_angle)), "roll_deg": float(np.degrees(r.roll)),
+        "roll_rate_dps": float(np.degrees(r.roll_rate)), "yaw_deg": float(np.degrees(r.yaw)),
+        "yaw_rate_dps": float(np.degrees(r.yaw_rate)), "path_x_m": r.path_x, "path_y_m": r.path_y,
+    } for r in result.templates]
+    solutions = [{
+        "eject_time_s": s.t, "roll_number": s.roll_number,
+        "roll_angle_deg": float(np.degrees(s.roll)), "vehicle_distance_m": s.vehicle_distance,
+        "vehicle_speed_mps": s.vehicle_speed,
+        "launch_angle_deg": float(np.degrees(s.launch_angle)),
+        "ejection_speed_mps": s.ejection_speed,
+        "vertical_landing_speed_mps": s.vertical_landing_speed, "max_height_m": s.max_height,
+        "air_distance_m": s.air_distance, "slide_distance_m": s.slide_distance,
+        "total_distance_m": s.total_distance, "mu_slide": _num(s.mu_slide), "miss_m": s.miss,
+        "landing_x_m": s.land_x, "landing_y_m": s.land_y, "rest_x_m": s.rest_x,
+        "rest_y_m": s.rest_y, "eject_x_m": s.eject_x, "eject_y_m": s.eject_y,
+        "eject_z_m": s.eject_z, "air_time_s": s.air_time,
+    } for s in result.solutions]
+    return {
+        "vehicle": {
+            "trip_speed_mps": v.trip_speed, "roll_time_s": v.roll_time,
+            "roll_distance_m": v.roll_distance, "roll_rate_scale": v.roll_rate_scale,
+            "path_end_x_m": v.path_end_x, "path_end_y_m": v.path_end_y,
+        },
+        "templates": templates,
+        "solutions": solutions,
+        "near_misses": [{"eject_time_s": m.t, "roll_number": m.roll_number, "miss_m": m.miss,
+                         "mu_slide": _num(m.mu_slide)} for m in result.near_misses],
+        "longitudinal_candidates": [_candidate(c) for c in result.longitudinal_candidates],
+        "lateral_candidates": [_candidate(c) for c in result.lateral_candidates],
+        "longitudinal_bands": [_band(b) for b in result.longitudinal_bands],
+        "lateral_bands": [_band(b) for b in result.lateral_bands],
+    }

@@ -1,0 +1,1 @@
+"""OTM, the desktop application and the ``otm`` command: a thin layer over ``core``."""
