@@ -66,6 +66,8 @@ class Vehicle:
     scale_roll_rate : apply κ of Eq 10
     path_model : "interpolated" (α piecewise linear in time, Eqs 6–9) or
         "polyline" (α constant along each path line)
+    length, width : the vehicle's outline for the trajectory views [m]; the
+        model does not use them
     """
 
     drag_factor: float
@@ -74,6 +76,8 @@ class Vehicle:
     initial_yaw_rate: float = 0.0
     scale_roll_rate: bool = True
     path_model: str = "interpolated"
+    length: float = 4.9
+    width: float = 1.9
 
 
 @dataclass(frozen=True)
@@ -211,6 +215,8 @@ def validate(case: Case) -> list[Problem]:
     need("vehicle.cg_height", v.cg_height, positive=True, quantity="length")
     need("vehicle.initial_roll_rate", v.initial_roll_rate)
     need("vehicle.initial_yaw_rate", v.initial_yaw_rate)
+    need("vehicle.length", v.length, positive=True, quantity="length")
+    need("vehicle.width", v.width, positive=True, quantity="length")
     if not isinstance(v.scale_roll_rate, bool):
         problems.append(Problem("vehicle.scale_roll_rate", "must be true or false"))
     if v.path_model not in PATH_MODELS:

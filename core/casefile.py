@@ -47,7 +47,7 @@ _DEFAULT_TOLERANCE_SI = 0.6  # [m]
 _TOP_FIELDS = {"format", "version", "title", "units", "vehicle", "path_input", "templates",
                "occupant", "slide", "rest", "uncertainty"}
 _VEHICLE_FIELDS = {"drag_factor", "cg_height", "initial_roll_rate", "initial_yaw_rate",
-                   "scale_roll_rate", "path_model"}
+                   "scale_roll_rate", "path_model", "length", "width"}
 _OCCUPANT_FIELDS = {"chi", "rho", "phi", "lateral", "height", "chi_dot", "gamma", "portal"}
 _TEMPLATE_FIELDS = {"ds", "x", "y", "roll", "yaw"}
 
@@ -198,6 +198,8 @@ def case_from_dict(data: object, source: str | None = None) -> tuple[Case, list[
         scale_roll_rate=r.flag(veh, "scale_roll_rate", "vehicle.scale_roll_rate", True),
         path_model=r.choice(veh, "path_model", "vehicle.path_model", PATH_MODELS,
                             "interpolated"),
+        length=r.number(veh, "length", "vehicle.length", "length", Vehicle.length),
+        width=r.number(veh, "width", "vehicle.width", "length", Vehicle.width),
     )
     path_input = r.choice(data, "path_input", "path_input", PATH_INPUTS, "ds_y")
     templates = _templates(r, data.get("templates"), path_input)
@@ -422,6 +424,8 @@ def case_to_dict(case: Case) -> dict[str, Any]:
             "initial_yaw_rate": out(v.initial_yaw_rate, "rate"),
             "scale_roll_rate": v.scale_roll_rate,
             "path_model": v.path_model,
+            "length": out(v.length, "length"),
+            "width": out(v.width, "length"),
         },
         "path_input": case.path_input,
         "templates": templates,

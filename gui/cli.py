@@ -82,15 +82,26 @@ def run_solve(args: argparse.Namespace) -> int:
     return 0
 
 
+def _looks_like_case(arg: str) -> bool:
+    return Path(arg).suffix.lower() in (".otm", ".xlsx") or Path(arg).is_file()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``otm`` command; returns the exit status."""
     args_list = list(sys.argv[1:] if argv is None else argv)
     if not args_list or (args_list[0] not in COMMANDS and not args_list[0].startswith("-")):
+        if args_list and not _looks_like_case(args_list[0]):
+            print(f"otm: {args_list[0]!r} is neither a command ({', '.join(COMMANDS)}) "
+                  "nor a case file (.otm)", file=sys.stderr)
+            return EXIT_USER_ERROR
         from gui.app import run_app
 
         return run_app(args_list[0] if args_list else None)
     parser = _parser()
-    args = parser.parse_args(args_list)
+    try:
+        args = parser.parse_args(args_list)
+    except SystemExit as exc:
+        return int(exc.code or 0)
     try:
         if args.command == "solve":
             return run_solve(args)

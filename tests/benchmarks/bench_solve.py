@@ -18,9 +18,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from core import solve  # noqa: E402
-from core.casefile import read_example  # noqa: E402
-from core.ejection import EjectionModel, rest_points  # noqa: E402
+from core import solve
+from core.casefile import read_example
+from core.ejection import EjectionModel, rest_points
 
 
 def median_time(fn, repeat: int) -> float:
