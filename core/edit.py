@@ -82,9 +82,9 @@ def insert_templates(case: Case, row: int, count: int = 1) -> Case:
     for _ in range(count):
         rows.insert(row, _between(case, rows, row))
         if case.path_input != "xy" and row + 1 < len(rows) and row > 0:
-            nxt = rows[row + 1]
-            if nxt.ds is not None and rows[row].ds is not None:
-                rows[row + 1] = dataclasses.replace(nxt, ds=nxt.ds - rows[row].ds)
+            nxt, new = rows[row + 1], rows[row]
+            if nxt.ds is not None and new.ds is not None:
+                rows[row + 1] = dataclasses.replace(nxt, ds=nxt.ds - new.ds)
     return dataclasses.replace(case, templates=tuple(rows))
 
 
