@@ -3,36 +3,36 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
-from PySide6.QtGui import QFont
-from PySide6.QtWidgets import QApplication, QMainWindow, QMessageBox, QPlainTextEdit
+from PySide6.QtCore import QCoreApplication, Qt
+from PySide6.QtGui import QGuiApplication
+from PySide6.QtWidgets import QApplication
 
-from core import CaseError, read_case, solve
-from core.casefile import read_example
-from core.text import solve_report
+ORGANIZATION = "OTM"
+APPLICATION = "OTM"
 
 
-class MainWindow(QMainWindow):
-    """The case's tables as text (the full editor comes with the GUI work)."""
-
-    def __init__(self, path: str | None = None) -> None:
-        super().__init__()
-        self.view = QPlainTextEdit(readOnly=True)
-        self.view.setFont(QFont("monospace"))
-        self.setCentralWidget(self.view)
-        self.resize(1100, 760)
-        try:
-            case, _ = read_case(path) if path else read_example()
-        except CaseError as exc:
-            QMessageBox.warning(self, "OTM", exc.describe())
-            case, _ = read_example()
-        self.setWindowTitle(f"{case.title or 'Untitled'} — OTM")
-        self.view.setPlainText(solve_report(solve(case)))
+def make_app() -> QApplication:
+    """The QApplication, created once, named for its settings, high-DPI aware."""
+    existing = QApplication.instance()
+    if isinstance(existing, QApplication):
+        return existing
+    QGuiApplication.setHighDpiScaleFactorRoundingPolicy(
+        Qt.HighDpiScaleFactorRoundingPolicy.PassThrough)
+    QCoreApplication.setOrganizationName(ORGANIZATION)
+    QCoreApplication.setApplicationName(APPLICATION)
+    app = QApplication(sys.argv[:1])
+    app.setApplicationDisplayName("OTM")
+    return app
 
 
 def run_app(path: str | None = None) -> int:
     """Open the main window with ``path`` (or the bundled example) and run."""
-    app = QApplication.instance() or QApplication(sys.argv[:1])
-    window = MainWindow(path)
+    app = make_app()
+    from gui.main_window import MainWindow, show_soon
+
+    window = MainWindow()
     window.show()
+    show_soon(window, Path(path) if path else None)
     return app.exec()

@@ -1,0 +1,207 @@
+"""The open case: its value, its file, its undo history and its last result.
+
+Every change of the case goes through :meth:`Document.edit`, which pushes an
+undoable :class:`CaseChange` on the undo stack; undo and redo put the earlier
+or later case back. Text that cannot be a number (a user typing "abc" into a
+cell) is kept as a *draft* beside the case, shown red and listed as a
+problem, and never lost. While the case has problems the views keep showing
+the last good result, marked stale.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Signal
+from PySide6.QtGui import QUndoCommand, QUndoStack
+
+from core import Case, Problem, Result, validate
+
+from .solver import Solver
+
+DraftKey = tuple[int, str]
+"""(template row, field) of a cell whose text is not a number."""
+
+
+class CaseChange(QUndoCommand):
+    """Replace the document's case by another; undo puts the old one back.
+
+    Successive edits of the same field merge into one step when ``merge_key``
+    is given and they follow each other within ``MERGE_WINDOW`` seconds (a spin
+    box turned by the mouse wheel is one step, not twenty; coming back to the
+    field later is a new step).
+    """
+
+    _ID = 1
+    MERGE_WINDOW = 2.0
+
+    def __init__(self, document: Document, before: Case, after: Case, text: str,
+                 merge_key: str | None = None) -> None:
+        super().__init__(text)
+        self.document = document
+        self.before = before
+        self.after = after
+        self.merge_key = merge_key
+        self.stamp = time.monotonic()
+
+    def id(self) -> int:
+        return self._ID if self.merge_key else -1
+
+    def mergeWith(self, other: QUndoCommand) -> bool:  # noqa: N802 (Qt's name)
+        if not isinstance(other, CaseChange) or other.merge_key != self.merge_key:
+            return False
+        if other.stamp - self.stamp > self.MERGE_WINDOW:
+            return False
+        self.after = other.after
+        self.stamp = other.stamp
+        return True
+
+    def redo(self) -> None:
+        self.document._set_case(self.after)
+
+    def undo(self) -> None:
+        self.document._set_case(self.before)
+
+
+class Document(QObject):
+    """One open case and everything that follows from it.
+
+    Signals: ``case_changed(Case)`` after every change of the case;
+    ``result_changed(Result)`` when a new result is ready; ``problems_changed``
+    when the list of problems (drafts and validation) changes; ``path_changed``
+    when the file name changes. ``stale`` is true while the shown result is
+    older than the case (the case has problems).
+    """
+
+    case_changed = Signal(object)
+    result_changed = Signal(object)
+    problems_changed = Signal(list)
+    path_changed = Signal(object)
+
+    def __init__(self, case: Case, path: Path | None = None,
+                 parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self._case = case
+        self._path = path
+        self._drafts: dict[DraftKey, str] = {}
+        self._problems: list[Problem] = []
+        self._result: Result | None = None
+        self._stale = False
+        self.undo_stack = QUndoStack(self)
+        self.solver = Solver(self)
+        self.solver.finished.connect(self._on_solved)
+        self.solver.failed.connect(self._on_solve_failed)
+        self._refresh()
+
+    # The case ------------------------------------------------------------
+    @property
+    def case(self) -> Case:
+        """The case as edited (it may have problems)."""
+        return self._case
+
+    @property
+    def result(self) -> Result | None:
+        """The last good result (None until a first case solves)."""
+        return self._result
+
+    @property
+    def stale(self) -> bool:
+        """True while the result is older than the case."""
+        return self._stale
+
+    @property
+    def problems(self) -> list[Problem]:
+        """Drafts that are not numbers, then the case's own problems."""
+        return list(self._problems)
+
+    @property
+    def drafts(self) -> dict[DraftKey, str]:
+        """Cell texts that could not be read as numbers, by (row, field)."""
+        return dict(self._drafts)
+
+    def edit(self, after: Case, text: str, merge_key: str | None = None) -> None:
+        """Make ``after`` the case, as one undoable step called ``text``."""
+        if after == self._case:
+            return
+        self.undo_stack.push(CaseChange(self, self._case, after, text, merge_key))
+
+    def replace_case(self, case: Case, path: Path | None) -> None:
+        """Load another case (File › Open/New): a fresh history, clean."""
+        self._drafts.clear()
+        self.undo_stack.clear()
+        self._path = path
+        self._set_case(case)
+        self.undo_stack.setClean()
+        self.path_changed.emit(path)
+
+    def _set_case(self, case: Case) -> None:
+        if len(case.templates) != len(self._case.templates):
+            self._drafts = {k: v for k, v in self._drafts.items() if k[0] < len(case.templates)}
+        self._case = case
+        self.case_changed.emit(case)
+        self._refresh()
+
+    # Drafts --------------------------------------------------------------
+    def set_draft(self, row: int, field: str, text: str) -> None:
+        """Keep ``text`` for a template cell that is not a number."""
+        self._drafts[(row, field)] = text
+        self._refresh()
+        self.case_changed.emit(self._case)
+
+    def clear_draft(self, row: int, field: str) -> None:
+        """Forget the draft of a cell (a number was typed there)."""
+        if self._drafts.pop((row, field), None) is not None:
+            self._refresh()
+
+    def clear_drafts(self) -> None:
+        """Forget every draft."""
+        if self._drafts:
+            self._drafts.clear()
+            self._refresh()
+
+    # The file ------------------------------------------------------------
+    @property
+    def path(self) -> Path | None:
+        """Where the case was read from or last saved (None: never saved)."""
+        return self._path
+
+    def set_path(self, path: Path) -> None:
+        """Record a save under a new name and mark the history clean."""
+        self._path = path
+        self.undo_stack.setClean()
+        self.path_changed.emit(path)
+
+    @property
+    def modified(self) -> bool:
+        """True when the case differs from the file (or was never saved)."""
+        return not self.undo_stack.isClean()
+
+    # Solving -------------------------------------------------------------
+    def _refresh(self) -> None:
+        problems = [Problem(f"template {row}, {field}",
+                            "is empty" if not text.strip() else f"{text!r} is not a number",
+                            row, field)
+                    for (row, field), text in sorted(self._drafts.items())]
+        problems += [p for p in validate(self._case) if (p.row, p.field) not in self._drafts]
+        self._problems = problems
+        if problems:
+            self._stale = True
+            self.problems_changed.emit(self.problems)
+            return
+        self.problems_changed.emit(self.problems)
+        self.solver.request(self._case)
+
+    def _on_solved(self, case: Case, result: Result) -> None:
+        if case is not self._case:
+            return  # an older edit; the latest one wins
+        self._result = result
+        self._stale = False
+        self.result_changed.emit(result)
+
+    def _on_solve_failed(self, case: Case, problems: list[Problem]) -> None:
+        if case is not self._case:
+            return
+        self._problems = problems
+        self._stale = True
+        self.problems_changed.emit(self.problems)

@@ -1,0 +1,342 @@
+"""The main window: menus, docks and the open document.
+
+Layout: the four linked plots in the centre; the template table and the case
+parameters as tabbed docks on the left; the solutions table and the
+trajectory views as docks along the bottom. Dock and window geometry are
+remembered between sessions (QSettings).
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from PySide6.QtCore import QByteArray, QSettings, Qt, QTimer
+from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
+from PySide6.QtWidgets import (
+    QDialog,
+    QDialogButtonBox,
+    QDockWidget,
+    QFileDialog,
+    QLabel,
+    QMainWindow,
+    QMessageBox,
+    QTextBrowser,
+    QVBoxLayout,
+    QWidget,
+)
+
+from core import Case, CaseError, Result, read_case, save_case
+from core.casefile import read_example
+from core.edit import new_case
+from resources import resource
+
+from .document import Document
+from .parameters import ParametersPanel
+from .plots import PlotsPanel
+from .selection import Selection
+from .solutions_table import SolutionsTable
+from .template_editor import TemplateEditor
+from .trajectory import TrajectoryPanel
+
+CASE_FILTER = "OTM cases (*.otm);;All files (*)"
+PAPER = ("C. B. Hovey, M. L. Kaplan, R. L. Piziali: Occupant Trajectory Model using "
+         "Case-Specific Accident Reconstruction Data for Vehicle Position, Roll, and Yaw")
+
+
+def app_version() -> str:
+    """The installed package's version."""
+    try:
+        return version("otm")
+    except PackageNotFoundError:
+        return "development"
+
+
+class MainWindow(QMainWindow):
+    """One window, one document."""
+
+    def __init__(self, case: Case | None = None, path: Path | None = None) -> None:
+        super().__init__()
+        self.setObjectName("MainWindow")
+        self.last_error: QMessageBox | None = None
+        self.document = Document(case if case is not None else read_example()[0], path, self)
+        self.selection = Selection(self)
+
+        self.plots = PlotsPanel(self.document, self.selection)
+        self.templates = TemplateEditor(self.document)
+        self.parameters = ParametersPanel(self.document)
+        self.solutions = SolutionsTable(self.document, self.selection)
+        self.trajectory = TrajectoryPanel(self.document, self.selection)
+        self.setCentralWidget(self.plots)
+        self.setDockOptions(QMainWindow.DockOption.AnimatedDocks
+                            | QMainWindow.DockOption.AllowTabbedDocks)
+        self.templates_dock = self._dock("Templates", self.templates,
+                                         Qt.DockWidgetArea.LeftDockWidgetArea)
+        self.parameters_dock = self._dock("Case", self.parameters,
+                                          Qt.DockWidgetArea.LeftDockWidgetArea)
+        self.tabifyDockWidget(self.templates_dock, self.parameters_dock)
+        self.templates_dock.raise_()
+        self.solutions_dock = self._dock("Solutions", self.solutions,
+                                         Qt.DockWidgetArea.BottomDockWidgetArea)
+        self.trajectory_dock = self._dock("Trajectory", self.trajectory,
+                                          Qt.DockWidgetArea.BottomDockWidgetArea)
+        self.splitDockWidget(self.solutions_dock, self.trajectory_dock,
+                             Qt.Orientation.Horizontal)
+
+        self.status = QLabel()
+        self.statusBar().addWidget(self.status, 1)
+        self._build_menus()
+
+        self.document.result_changed.connect(self._on_result_changed)
+        self.document.problems_changed.connect(self._on_problems_changed)
+        self.document.path_changed.connect(self._update_title)
+        self.document.case_changed.connect(self._update_title)
+        self.document.undo_stack.cleanChanged.connect(self._update_title)
+        self._update_title()
+        self._on_problems_changed(self.document.problems)
+        if self.document.result is not None:
+            self._on_result_changed(self.document.result)
+        self._restore_layout()
+
+    # Layout ------------------------------------------------------------------
+    def _dock(self, title: str, widget: QWidget, area: Qt.DockWidgetArea) -> QDockWidget:
+        dock = QDockWidget(title, self)
+        dock.setObjectName(f"{title}Dock")
+        dock.setWidget(widget)
+        dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                         | QDockWidget.DockWidgetFeature.DockWidgetFloatable
+                         | QDockWidget.DockWidgetFeature.DockWidgetClosable)
+        self.addDockWidget(area, dock)
+        return dock
+
+    def _restore_layout(self) -> None:
+        settings = QSettings()
+        geometry = settings.value("window/geometry")
+        state = settings.value("window/state")
+        if isinstance(geometry, QByteArray) and self.restoreGeometry(geometry) \
+                and isinstance(state, QByteArray) and self.restoreState(state):
+            return
+        self.resize_for_screen()
+
+    def resize_for_screen(self) -> None:
+        """A first layout that fits the screen: at least 1280×720, at most 1800×1100."""
+        screen = self.screen().availableGeometry() if self.screen() else None
+        width = min(1800, max(1280, int(screen.width() * 0.9))) if screen else 1360
+        height = min(1100, max(700, int(screen.height() * 0.9))) if screen else 740
+        self.resize(width, height)
+        left = int(width * 0.42)
+        self.resizeDocks([self.templates_dock], [left], Qt.Orientation.Horizontal)
+        self.resizeDocks([self.solutions_dock], [int(height * 0.34)], Qt.Orientation.Vertical)
+        self.resizeDocks([self.solutions_dock, self.trajectory_dock],
+                         [int(width * 0.5), int(width * 0.5)], Qt.Orientation.Horizontal)
+
+    def _save_layout(self) -> None:
+        settings = QSettings()
+        settings.setValue("window/geometry", self.saveGeometry())
+        settings.setValue("window/state", self.saveState())
+
+    # Menus -------------------------------------------------------------------
+    def _action(self, text: str, slot: object,
+                shortcut: QKeySequence | QKeySequence.StandardKey | str | None = None,
+                tip: str = "") -> QAction:
+        action = QAction(text, self)
+        if shortcut is not None:
+            action.setShortcut(QKeySequence(shortcut))
+        if tip:
+            action.setStatusTip(tip)
+        action.triggered.connect(slot)
+        return action
+
+    def _build_menus(self) -> None:
+        bar = self.menuBar()
+        file = bar.addMenu("&File")
+        self.new_action = self._action("&New", self.new_file, QKeySequence.StandardKey.New)
+        self.open_action = self._action("&Open…", self.open_file, QKeySequence.StandardKey.Open)
+        self.example_action = self._action("Open &Example", self.open_example,
+                                           tip="The paper's four-roll case")
+        self.save_action = self._action("&Save", self.save, QKeySequence.StandardKey.Save)
+        self.save_as_action = self._action("Save &As…", self.save_as,
+                                           QKeySequence.StandardKey.SaveAs)
+        self.quit_action = self._action("&Quit", self.close, QKeySequence.StandardKey.Quit)
+        for a in (self.new_action, self.open_action, self.example_action, None,
+                  self.save_action, self.save_as_action, None, self.quit_action):
+            if a is None:
+                file.addSeparator()
+            else:
+                file.addAction(a)
+
+        edit = bar.addMenu("&Edit")
+        stack = self.document.undo_stack
+        self.undo_action = stack.createUndoAction(self, "&Undo")
+        self.undo_action.setShortcut(QKeySequence.StandardKey.Undo)
+        self.redo_action = stack.createRedoAction(self, "&Redo")
+        self.redo_action.setShortcuts([QKeySequence("Ctrl+Y"), QKeySequence("Ctrl+Shift+Z")])
+        edit.addAction(self.undo_action)
+        edit.addAction(self.redo_action)
+        edit.addSeparator()
+        for action in self.templates.edit_actions():
+            edit.addAction(action)
+
+        view = bar.addMenu("&View")
+        for dock in (self.templates_dock, self.parameters_dock, self.solutions_dock,
+                     self.trajectory_dock):
+            view.addAction(dock.toggleViewAction())
+
+        help_menu = bar.addMenu("&Help")
+        help_menu.addAction(self._action("How the &Model Works", self.show_model_help,
+                                         QKeySequence.StandardKey.HelpContents))
+        help_menu.addAction(self._action("&About OTM", self.show_about))
+
+    # Document state ------------------------------------------------------------
+    def _update_title(self, *_: object) -> None:
+        case = self.document.case
+        name = self.document.path.name if self.document.path else "unsaved"
+        self.setWindowTitle(f"{case.title or 'Untitled'} — {name}[*] — OTM")
+        self.setWindowModified(self.document.modified)
+
+    def _on_result_changed(self, result: Result) -> None:
+        n = len(result.solutions)
+        if self.selection.solution is not None and self.selection.solution >= n:
+            self.selection.clear()
+        self._show_status()
+
+    def _on_problems_changed(self, problems: list) -> None:
+        self._show_status()
+
+    def _show_status(self) -> None:
+        problems = self.document.problems
+        result = self.document.result
+        if problems:
+            first = problems[0]
+            more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+            self.status.setText(f"⚠ {first}{more} — the plots show the last good result.")
+            self.status.setStyleSheet("color: #a00000;")
+            return
+        self.status.setStyleSheet("")
+        if result is None:
+            self.status.setText("")
+            return
+        n = len(result.solutions)
+        words = "no solution" if n == 0 else "1 solution" if n == 1 else f"{n} solutions"
+        self.status.setText(
+            f"{words} · longitudinal: {len(result.longitudinal_candidates)} candidates in "
+            f"{len(result.longitudinal_bands)} bands · lateral: "
+            f"{len(result.lateral_candidates)} candidates in {len(result.lateral_bands)} bands")
+
+    # Files ---------------------------------------------------------------------
+    def _confirm_discard(self) -> bool:
+        """True if there are no unsaved changes or the user lets them go (or saved)."""
+        if not self.document.modified:
+            return True
+        answer = QMessageBox.question(
+            self, "Unsaved changes",
+            f"Save the changes to “{self.document.case.title or 'Untitled'}” first?",
+            QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
+            | QMessageBox.StandardButton.Cancel, QMessageBox.StandardButton.Save)
+        if answer == QMessageBox.StandardButton.Save:
+            return self.save()
+        return answer == QMessageBox.StandardButton.Discard
+
+    def load(self, case: Case, path: Path | None) -> None:
+        """Show another case (a fresh undo history)."""
+        self.selection.clear()
+        self.document.replace_case(case, path)
+
+    def new_file(self) -> None:
+        if self._confirm_discard():
+            self.load(new_case(self.document.case.units), None)
+
+    def open_example(self) -> None:
+        if self._confirm_discard():
+            self.load(read_example()[0], None)
+
+    def open_file(self) -> None:
+        if not self._confirm_discard():
+            return
+        start = str(self.document.path.parent) if self.document.path else ""
+        name, _ = QFileDialog.getOpenFileName(self, "Open case", start, CASE_FILTER)
+        if name:
+            self.open_path(Path(name))
+
+    def open_path(self, path: Path) -> bool:
+        """Read ``path`` and show it; on failure say why and keep the current case."""
+        try:
+            case, notes = read_case(path)
+        except CaseError as exc:
+            self._error(f"“{path.name}” cannot be opened", exc)
+            return False
+        self.load(case, path)
+        if notes:
+            QMessageBox.information(self, "Opened with warnings",
+                                    "\n".join(f"• {n}" for n in notes))
+        return True
+
+    def save(self) -> bool:
+        """Save to the current file (asks for one if there is none)."""
+        if self.document.path is None:
+            return self.save_as()
+        return self._write(self.document.path)
+
+    def save_as(self) -> bool:
+        start = str(self.document.path or Path.home() / "case.otm")
+        name, _ = QFileDialog.getSaveFileName(self, "Save case", start, CASE_FILTER)
+        if not name:
+            return False
+        path = Path(name)
+        if not path.suffix:
+            path = path.with_suffix(".otm")
+        return self._write(path)
+
+    def _write(self, path: Path) -> bool:
+        try:
+            save_case(self.document.case, path)
+        except (OSError, CaseError) as exc:
+            self._error(f"“{path.name}” could not be saved; the old file is unchanged", exc)
+            return False
+        self.document.set_path(path)
+        self.statusBar().showMessage(f"Saved {path}", 4000)
+        return True
+
+    def _error(self, headline: str, exc: Exception) -> None:
+        detail = exc.describe() if isinstance(exc, CaseError) else str(exc)
+        box = QMessageBox(QMessageBox.Icon.Warning, "OTM", headline, parent=self)
+        box.setInformativeText(detail)
+        box.open()
+        self.last_error = box
+
+    # Help ----------------------------------------------------------------------
+    def show_model_help(self) -> None:
+        dialog = QDialog(self)
+        dialog.setWindowTitle("How the model works")
+        layout = QVBoxLayout(dialog)
+        text = QTextBrowser()
+        text.setHtml(resource("help/model.html").read_text(encoding="utf-8"))
+        text.setOpenExternalLinks(False)
+        layout.addWidget(text)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close)
+        buttons.rejected.connect(dialog.reject)
+        layout.addWidget(buttons)
+        dialog.resize(720, 640)
+        dialog.open()
+        self._help = dialog
+
+    def show_about(self) -> None:
+        QMessageBox.about(
+            self, "About OTM",
+            f"<h3>OTM — Occupant Trajectory Model</h3><p>Version {app_version()}</p>"
+            "<p>When, how fast and how far an occupant was ejected in a vehicle rollover.</p>"
+            f"<p>The model: {PAPER}. Piziali and Associates, Inc.</p>")
+
+    # Closing -------------------------------------------------------------------
+    def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 (Qt's name)
+        if not self._confirm_discard():
+            event.ignore()
+            return
+        self._save_layout()
+        event.accept()
+
+
+def show_soon(window: MainWindow, path: Path | None) -> None:
+    """Open ``path`` once the event loop runs, so errors show over the window."""
+    if path is not None:
+        QTimer.singleShot(0, lambda: window.open_path(path))

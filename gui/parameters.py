@@ -1,0 +1,568 @@
+"""The case parameter panel: every number of a case that is not a template.
+
+The panel shows the case in the case's own units (feet or metres; degrees)
+and writes every edit back in SI through :meth:`Document.edit` with a
+:func:`core.edit.set_field` edit. A spin box edits live (the plots follow
+each keystroke and each click of an arrow); the edits of one field that
+follow one another merge into one undo step (``merge_key`` = the field's
+path). When the case changes for any reason (undo, redo, a unit switch, a
+file opened) every widget is refreshed from the case with its signals
+blocked, so a refresh never pushes an undo step. A field that a problem of
+the case names (``Problem.where`` = its path) is marked red, with the
+message as its tooltip.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from contextlib import ExitStack, contextmanager
+from dataclasses import dataclass
+
+from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtGui import QColor, QPainter, QPaintEvent, QPen, QWheelEvent
+from PySide6.QtWidgets import (
+    QButtonGroup,
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QRadioButton,
+    QScrollArea,
+    QVBoxLayout,
+    QWidget,
+)
+
+from core import Case, Problem, Result
+from core.case import seat_from_offsets
+from core.edit import get_field, set_field
+from core.units import Quantity, UnitSystem, unit_system
+
+from .document import Document
+
+SEAT_FORMS = ("offsets", "polar")
+"""How the seat is shown: lateral/height offsets from the CG, or ρ and φ."""
+
+SEAT_FIELDS = ("occupant.lateral", "occupant.height", "occupant.rho", "occupant.phi")
+
+INVALID_STYLE = """
+*[invalid="true"] { background-color: #ffebee; }
+"""
+"""Tints a widget whose ``invalid`` dynamic property is true.
+
+Only the background: a style-sheet border would replace the platform's
+spin-box arrows, so the red border is painted over the native frame instead
+(:func:`_paint_invalid_border`).
+"""
+
+INVALID_COLOR = "#c62828"
+
+
+@dataclass(frozen=True)
+class NumberSpec:
+    """One number of the case as the panel shows it.
+
+    path : the field's path in the case (``"vehicle.cg_height"``; the seat
+        offsets ``"occupant.lateral"`` and ``"occupant.height"`` are derived
+        from ρ and φ); label : the form's label; name : the undo step's text;
+    quantity : decides the unit (core.units); decimals : digits shown;
+    minimum, maximum : the range [SI, radians]; step : one arrow click
+        [display units]; tip : what the number is, for the tooltip.
+    """
+
+    path: str
+    label: str
+    name: str
+    quantity: Quantity
+    decimals: int
+    minimum: float
+    maximum: float
+    step: float
+    tip: str
+
+
+_DEG = math.pi / 180.0
+
+NUMBERS: tuple[NumberSpec, ...] = (
+    NumberSpec("vehicle.drag_factor", "Drag factor μ", "Drag factor", "none", 3, 0.05, 2.0,
+               0.01, "Vehicle drag factor μ of Eqs 1–5 (deceleration / g)"),
+    NumberSpec("vehicle.cg_height", "CG height z₀", "CG height", "length", 2, 0.05, 5.0,
+               0.1, "Height of the vehicle's centre of mass above the ground"),
+    NumberSpec("vehicle.initial_roll_rate", "Initial roll rate θ̇₀", "Initial roll rate",
+               "rate", 1, -3600 * _DEG, 3600 * _DEG, 5.0,
+               "Roll rate at the trip point (first template)"),
+    NumberSpec("vehicle.initial_yaw_rate", "Initial yaw rate ψ̇₀", "Initial yaw rate",
+               "rate", 1, -3600 * _DEG, 3600 * _DEG, 5.0,
+               "Yaw rate at the trip point (first template)"),
+    NumberSpec("vehicle.length", "Length", "Vehicle length", "length", 2, 0.5, 30.0, 0.1,
+               "Vehicle length, for the outline in the trajectory views (not used by the model)"),
+    NumberSpec("vehicle.width", "Width", "Vehicle width", "length", 2, 0.3, 5.0, 0.1,
+               "Vehicle width, for the outline in the trajectory views (not used by the model)"),
+    NumberSpec("occupant.chi", "Fore–aft χ", "Occupant χ", "length", 2, -15.0, 15.0, 0.1,
+               "Occupant position along the vehicle from the CG, forward + (Eq 11)"),
+    NumberSpec("occupant.lateral", "Lateral (left +)", "Seat lateral offset", "length", 2,
+               -5.0, 5.0, 0.1, "Seat offset to the left of the CG (ρ cos φ)"),
+    NumberSpec("occupant.height", "Height (up +)", "Seat height offset", "length", 2,
+               -5.0, 5.0, 0.1, "Seat offset above the CG (ρ sin φ)"),
+    NumberSpec("occupant.rho", "Radius ρ", "Seat ρ", "length", 2, 0.0, 7.0, 0.1,
+               "Seat distance from the vehicle's roll axis in the e_V2–e_V3 plane (Eq 11)"),
+    NumberSpec("occupant.phi", "Angle φ", "Seat φ", "angle", 2, -180 * _DEG, 180 * _DEG,
+               1.0, "Seat angle from e_V2 (left) towards e_V3 (roof) (Eq 11)"),
+    NumberSpec("occupant.chi_dot", "Fore–aft speed χ̇", "Occupant χ̇", "speed", 2, -50.0,
+               50.0, 0.5, "Occupant speed along the vehicle relative to it, forward + (Eq 16)"),
+    NumberSpec("occupant.gamma", "To portal γ", "Occupant γ", "length", 2, 0.01, 10.0, 0.1,
+               "Distance the occupant travels inside the vehicle to the portal (Eq 30)"),
+    NumberSpec("slide.mu_min", "μ min", "Slide μ min", "none", 3, 0.05, 2.0, 0.01,
+               "Lowest occupant–ground friction coefficient of the slide (Eq 38)"),
+    NumberSpec("slide.mu_max", "μ max", "Slide μ max", "none", 3, 0.05, 2.0, 0.01,
+               "Highest occupant–ground friction coefficient of the slide (Eq 38)"),
+    NumberSpec("rest.x", "x", "Rest x", "length", 2, -5000.0, 5000.0, 1.0,
+               "Occupant's point of rest along the road (e_F1)"),
+    NumberSpec("rest.y", "y", "Rest y", "length", 2, -5000.0, 5000.0, 1.0,
+               "Occupant's point of rest to the left (e_F2)"),
+    NumberSpec("rest.tolerance", "Tolerance", "Rest tolerance", "length", 2, 0.01, 100.0,
+               0.1, "Radius within which a computed point of rest matches the actual one"),
+)
+
+PATH_MODEL_CHOICES = (("interpolated (paper)", "interpolated"),
+                      ("polyline (through every template)", "polyline"))
+PORTAL_CHOICES = (("leading side", "leading"), ("trailing side", "trailing"))
+UNIT_CHOICES = (("US (ft, mph)", "us"), ("SI (m, km/h)", "si"))
+
+
+def _paint_invalid_border(widget: QWidget) -> None:
+    """Draw a red frame over ``widget`` while its ``invalid`` property is true."""
+    if not widget.property("invalid"):
+        return
+    painter = QPainter(widget)
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    painter.setPen(QPen(QColor(INVALID_COLOR), 1.5))
+    painter.drawRoundedRect(widget.rect().adjusted(1, 1, -1, -1), 2.0, 2.0)
+    painter.end()
+
+
+class QuantitySpinBox(QDoubleSpinBox):
+    """A spin box for one :class:`NumberSpec`, showing SI values in a unit system.
+
+    The wheel turns it only while it has focus, so scrolling the panel never
+    changes a number by accident.
+    """
+
+    def __init__(self, spec: NumberSpec, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.spec = spec
+        self.system = unit_system("us")
+        self.setKeyboardTracking(True)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setAccelerated(True)
+        self.setDecimals(spec.decimals)
+        self.setSingleStep(spec.step)
+        self.setAlignment(Qt.AlignmentFlag.AlignRight)
+        self.set_system(self.system)
+
+    def set_system(self, system: UnitSystem) -> None:
+        """Show values in ``system``: suffix and range (signals should be blocked)."""
+        self.system = system
+        label = system.label(self.spec.quantity)
+        self.setSuffix(f" {label}" if label else "")
+        self._set_range(self.spec.minimum, self.spec.maximum)
+
+    def _set_range(self, low_si: float, high_si: float) -> None:
+        low = self.system.from_si(low_si, self.spec.quantity)
+        high = self.system.from_si(high_si, self.spec.quantity)
+        self.setRange(min(low, high), max(low, high))
+
+    def show_si(self, value: float) -> None:
+        """Show ``value`` [SI] unless the box already shows it to its decimals.
+
+        A box being typed into keeps its text (``"3."`` stays ``"3."``).
+        The range widens to hold a value outside it (a file may have one).
+        """
+        if not math.isfinite(value):
+            return
+        shown = self.system.from_si(value, self.spec.quantity)
+        if shown < self.minimum() or shown > self.maximum():
+            self._set_range(min(self.spec.minimum, value), max(self.spec.maximum, value))
+        if round(shown, self.decimals()) != round(self.value(), self.decimals()):
+            self.setValue(shown)
+
+    def si_value(self) -> float:
+        """The shown value in SI (radians for angles)."""
+        return self.system.to_si(self.value(), self.spec.quantity)
+
+    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: N802 (Qt's name)
+        super().paintEvent(event)
+        _paint_invalid_border(self)
+
+    def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802 (Qt's name)
+        if self.hasFocus():
+            super().wheelEvent(event)
+        else:
+            event.ignore()
+
+
+class ChoiceBox(QComboBox):
+    """A combo box of (text, value) choices that turns with the wheel only when focused."""
+
+    def __init__(self, choices: tuple[tuple[str, str], ...],
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        for text, value in choices:
+            self.addItem(text, value)
+            self.setItemData(self.count() - 1, text, Qt.ItemDataRole.ToolTipRole)
+        # Long choices are elided in a narrow dock; the popup shows them whole.
+        self.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
+        self.setMinimumContentsLength(10)
+        view = self.view()
+        view.setMinimumWidth(view.sizeHintForColumn(0) + 2 * view.frameWidth() + 8)
+
+    def value(self) -> str:
+        """The current choice's value (e.g. ``"leading"``)."""
+        return str(self.currentData())
+
+    def show_value(self, value: str) -> None:
+        """Select the choice ``value`` (none if it is not one of them)."""
+        self.setCurrentIndex(self.findData(value))
+
+    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: N802 (Qt's name)
+        super().paintEvent(event)
+        _paint_invalid_border(self)
+
+    def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802 (Qt's name)
+        if self.hasFocus():
+            super().wheelEvent(event)
+        else:
+            event.ignore()
+
+
+class ParametersPanel(QWidget):
+    """Case, vehicle, occupant, slide and point-of-rest parameters of the document.
+
+    ``fields`` maps each field path (``"title"``, ``"units"``,
+    ``"vehicle.drag_factor"``, ``"occupant.lateral"``, …) to its widget.
+    ``seat_form`` is ``"offsets"`` (lateral/height) or ``"polar"`` (ρ/φ);
+    both edit ``occupant.rho`` and ``occupant.phi``. The panel scrolls when
+    it is taller than its dock.
+    """
+
+    def __init__(self, document: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.fields: dict[str, QWidget] = {}
+        self._tips: dict[str, str] = {}
+        self._source: QWidget | None = None
+        self._seat_form = "offsets"
+        self._build()
+        self.setStyleSheet(INVALID_STYLE)
+        document.case_changed.connect(self._on_case_changed)
+        document.result_changed.connect(self._on_result_changed)
+        document.problems_changed.connect(self._on_problems_changed)
+        self._on_case_changed(document.case)
+        self._on_result_changed(document.result)
+        self._on_problems_changed(document.problems)
+
+    # Building ------------------------------------------------------------
+    def _build(self) -> None:
+        content = QWidget()
+        column = QVBoxLayout(content)
+        column.setContentsMargins(6, 6, 6, 6)
+        column.setSpacing(6)
+        column.addWidget(self._case_group())
+        column.addWidget(self._vehicle_group())
+        column.addWidget(self._occupant_group())
+        column.addWidget(self._slide_group())
+        column.addWidget(self._rest_group())
+        column.addStretch(1)
+        self._align_labels(content)
+
+        scroll = QScrollArea()
+        scroll.setWidget(content)
+        scroll.setWidgetResizable(True)
+        scroll.setFrameShape(QScrollArea.Shape.NoFrame)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.scroll_area = scroll
+        outer = QVBoxLayout(self)
+        outer.setContentsMargins(0, 0, 0, 0)
+        outer.addWidget(scroll)
+
+    @staticmethod
+    def _align_labels(content: QWidget) -> None:
+        """Give every form's labels one width, so the fields line up across groups."""
+        labels = []
+        for box in content.findChildren(QGroupBox):
+            form = box.layout()
+            if not isinstance(form, QFormLayout):
+                continue
+            for row in range(form.rowCount()):
+                item = form.itemAt(row, QFormLayout.ItemRole.LabelRole)
+                labels.append(item.widget() if item is not None else None)
+        shown = [label for label in labels if isinstance(label, QLabel)]
+        width = max((label.sizeHint().width() for label in shown), default=0)
+        for label in shown:
+            label.setMinimumWidth(width)
+
+    def _group(self, title: str) -> tuple[QGroupBox, QFormLayout]:
+        box = QGroupBox(title)
+        form = QFormLayout(box)
+        form.setContentsMargins(6, 4, 6, 6)
+        form.setHorizontalSpacing(8)
+        form.setVerticalSpacing(4)
+        form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
+        form.setLabelAlignment(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter)
+        return box, form
+
+    def _add(self, form: QFormLayout, path: str, label: str, widget: QWidget,
+             tip: str) -> None:
+        widget.setToolTip(tip)
+        self._tips[path] = tip
+        self.fields[path] = widget
+        form.addRow(label, widget)
+
+    def _add_number(self, form: QFormLayout, path: str) -> QuantitySpinBox:
+        spec = _SPECS[path]
+        spin = QuantitySpinBox(spec)
+        spin.valueChanged.connect(lambda _value, s=spin: self._on_number_edited(s))
+        self._add(form, path, spec.label, spin, spec.tip)
+        return spin
+
+    def _case_group(self) -> QGroupBox:
+        box, form = self._group("Case")
+        title = QLineEdit()
+        title.setPlaceholderText("Untitled")
+        title.editingFinished.connect(self._on_title_edited)
+        self._add(form, "title", "Title", title, "The case's title (reports and window title)")
+        units = ChoiceBox(UNIT_CHOICES)
+        units.currentIndexChanged.connect(lambda _i: self._on_choice_edited("units", "Units"))
+        self._add(form, "units", "Units", units,
+                  "How the case is shown and saved; the values themselves do not change")
+        return box
+
+    def _vehicle_group(self) -> QGroupBox:
+        box, form = self._group("Vehicle")
+        for path in ("vehicle.drag_factor", "vehicle.cg_height",
+                     "vehicle.initial_roll_rate", "vehicle.initial_yaw_rate"):
+            self._add_number(form, path)
+
+        kappa = QCheckBox("Scale roll rate (κ, Eq 10)")
+        kappa.toggled.connect(self._on_kappa_edited)
+        kappa.setToolTip("Scale the roll rate by κ of Eq 10 so that its integral equals the "
+                         "total roll of the templates (the roll angle and yaw rate are not "
+                         "scaled)")
+        self._tips["vehicle.scale_roll_rate"] = kappa.toolTip()
+        self.fields["vehicle.scale_roll_rate"] = kappa
+        self.kappa_label = QLabel("κ = —")
+        self.kappa_label.setToolTip("κ of Eq 10 from the last solve")
+        row = QHBoxLayout()
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(kappa)
+        row.addStretch(1)
+        row.addWidget(self.kappa_label)
+        form.addRow(row)
+
+        path_model = ChoiceBox(PATH_MODEL_CHOICES)
+        path_model.currentIndexChanged.connect(
+            lambda _i: self._on_choice_edited("vehicle.path_model", "Path model"))
+        self._add(form, "vehicle.path_model", "Path model", path_model,
+                  "interpolated: path angle α linear in time between templates (Eqs 6–9, "
+                  "the paper); polyline: α constant along each line, so the path passes "
+                  "through every template")
+        self._add_number(form, "vehicle.length")
+        self._add_number(form, "vehicle.width")
+        return box
+
+    def _occupant_group(self) -> QGroupBox:
+        box, form = self._group("Occupant")
+        self._add_number(form, "occupant.chi")
+
+        self.seat_offsets_button = QRadioButton("lateral, height")
+        self.seat_polar_button = QRadioButton("ρ, φ")
+        self.seat_offsets_button.setChecked(True)
+        self.seat_offsets_button.setToolTip("Seat as offsets from the CG: left +, up +")
+        self.seat_polar_button.setToolTip("Seat as ρ and φ of Eq 11")
+        group = QButtonGroup(box)
+        group.addButton(self.seat_offsets_button)
+        group.addButton(self.seat_polar_button)
+        self.seat_offsets_button.toggled.connect(self._on_seat_form_toggled)
+        row = QHBoxLayout()
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(QLabel("Seat as"))
+        row.addStretch(1)
+        row.addWidget(self.seat_offsets_button)
+        row.addWidget(self.seat_polar_button)
+        form.addRow(row)  # spans the form: the narrow dock has no room for a label column
+        self._seat_form_layout = form
+        for path in SEAT_FIELDS:
+            self._add_number(form, path)
+
+        self._add_number(form, "occupant.chi_dot")
+        self._add_number(form, "occupant.gamma")
+        portal = ChoiceBox(PORTAL_CHOICES)
+        portal.currentIndexChanged.connect(
+            lambda _i: self._on_choice_edited("occupant.portal", "Portal"))
+        self._add(form, "occupant.portal", "Portal", portal,
+                  "The side the occupant leaves through: the leading side (Eq 27) or the "
+                  "trailing side (Eq 28) of the roll")
+        self._show_seat_form()
+        return box
+
+    def _slide_group(self) -> QGroupBox:
+        box, form = self._group("Slide")
+        self._add_number(form, "slide.mu_min")
+        self._add_number(form, "slide.mu_max")
+        return box
+
+    def _rest_group(self) -> QGroupBox:
+        box, form = self._group("Point of rest")
+        for path in ("rest.x", "rest.y", "rest.tolerance"):
+            self._add_number(form, path)
+        return box
+
+    # The seat form --------------------------------------------------------
+    @property
+    def seat_form(self) -> str:
+        """``"offsets"`` (lateral/height) or ``"polar"`` (ρ/φ)."""
+        return self._seat_form
+
+    def set_seat_form(self, form: str) -> None:
+        """Show the seat as ``"offsets"`` or ``"polar"``; the case does not change."""
+        if form not in SEAT_FORMS:
+            raise ValueError(f"seat form {form!r} is not one of {', '.join(SEAT_FORMS)}")
+        button = self.seat_offsets_button if form == "offsets" else self.seat_polar_button
+        button.setChecked(True)
+
+    def _on_seat_form_toggled(self, offsets_checked: bool) -> None:
+        self._seat_form = "offsets" if offsets_checked else "polar"
+        self._show_seat_form()
+
+    def _show_seat_form(self) -> None:
+        offsets = self._seat_form == "offsets"
+        for path in SEAT_FIELDS:
+            shown = (path in ("occupant.lateral", "occupant.height")) == offsets
+            self._seat_form_layout.setRowVisible(self.fields[path], shown)
+
+    # Edits from the widgets -------------------------------------------------
+    @contextmanager
+    def _editing(self, widget: QWidget) -> Iterator[None]:
+        """While ``widget`` edits the case, the refresh leaves it alone."""
+        self._source = widget
+        try:
+            yield
+        finally:
+            self._source = None
+
+    def _on_number_edited(self, spin: QuantitySpinBox) -> None:
+        path = spin.spec.path
+        case = self.document.case
+        value = spin.si_value()
+        if path in ("occupant.lateral", "occupant.height"):
+            occupant = case.occupant
+            lateral = value if path == "occupant.lateral" else occupant.lateral
+            height = value if path == "occupant.height" else occupant.height
+            rho, phi = seat_from_offsets(lateral, height)
+            after = set_field(set_field(case, "occupant.rho", rho), "occupant.phi", phi)
+        else:
+            after = set_field(case, path, value)
+        with self._editing(spin):
+            self.document.edit(after, spin.spec.name, merge_key=path)
+
+    def _on_title_edited(self) -> None:
+        widget = self.fields["title"]
+        assert isinstance(widget, QLineEdit)
+        with self._editing(widget):
+            self.document.edit(set_field(self.document.case, "title", widget.text()), "Title")
+
+    def _on_kappa_edited(self, checked: bool) -> None:
+        self.document.edit(set_field(self.document.case, "vehicle.scale_roll_rate", checked),
+                           "Scale roll rate")
+
+    def _on_choice_edited(self, path: str, text: str) -> None:
+        widget = self.fields[path]
+        assert isinstance(widget, ChoiceBox)
+        if widget.currentIndex() < 0:
+            return
+        self.document.edit(set_field(self.document.case, path, widget.value()), text)
+
+    # Refresh from the document -----------------------------------------------
+    def _on_case_changed(self, case: Case) -> None:
+        try:
+            system = unit_system(case.units)
+        except ValueError:
+            system = unit_system("us")
+        with ExitStack() as blocked:
+            for widget in self.fields.values():
+                blocked.enter_context(QSignalBlocker(widget))
+            self._refresh(case, system)
+
+    def _refresh(self, case: Case, system: UnitSystem) -> None:
+        for path, widget in self.fields.items():
+            if widget is self._source:
+                continue
+            if isinstance(widget, QuantitySpinBox):
+                if widget.system != system:
+                    widget.set_system(system)
+                widget.show_si(_number(case, path))
+            elif isinstance(widget, ChoiceBox):
+                widget.show_value(str(get_field(case, path)))
+            elif isinstance(widget, QCheckBox):
+                widget.setChecked(bool(get_field(case, path)))
+            elif isinstance(widget, QLineEdit) and widget.text() != case.title:
+                widget.setText(case.title)
+                widget.setCursorPosition(0)  # a long title shows its beginning
+
+    def _on_result_changed(self, result: Result | None) -> None:
+        if result is None:
+            self.kappa_label.setText("κ = —")
+            return
+        self.kappa_label.setText(f"κ = {result.vehicle.roll_rate_scale_eq10:.5f}")
+        self.kappa_label.setEnabled(not self.document.stale)
+
+    def _on_problems_changed(self, problems: list[Problem]) -> None:
+        self.kappa_label.setEnabled(not problems)  # greyed: κ of the last good result
+        messages: dict[str, list[str]] = {}
+        for problem in problems:
+            for path in _paths_of(problem.where):
+                messages.setdefault(path, []).append(problem.message)
+        for path, widget in self.fields.items():
+            found = messages.get(path)
+            invalid = bool(found)
+            tip = self._tips.get(path, "")
+            widget.setToolTip("\n".join([*found, "", tip]) if found else tip)
+            if bool(widget.property("invalid")) != invalid:
+                widget.setProperty("invalid", invalid)
+                widget.style().unpolish(widget)
+                widget.style().polish(widget)
+                widget.update()
+
+    def invalid_fields(self) -> list[str]:
+        """The paths of the fields now marked invalid."""
+        return [path for path, widget in self.fields.items() if widget.property("invalid")]
+
+
+_SPECS: dict[str, NumberSpec] = {spec.path: spec for spec in NUMBERS}
+
+_DERIVED: dict[str, Callable[[Case], float]] = {
+    "occupant.lateral": lambda case: case.occupant.lateral,
+    "occupant.height": lambda case: case.occupant.height,
+}
+
+
+def _number(case: Case, path: str) -> float:
+    """The case's value at ``path`` [SI], NaN where it is not a number."""
+    derived = _DERIVED.get(path)
+    try:
+        value = derived(case) if derived else get_field(case, path)
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def _paths_of(where: str) -> tuple[str, ...]:
+    """The panel fields a problem's ``where`` names (the seat's ρ/φ name all four)."""
+    if where in ("occupant.rho", "occupant.phi"):
+        return SEAT_FIELDS
+    return (where,)

@@ -1,0 +1,579 @@
+"""The four linked plots of the paper's Figs 3–6, over the roll number.
+
+(a) roll rate: the templates' rates before κ and the interpolated κθ̇ curve;
+(b) yaw ψ (left axis) and yaw rate ψ̇ (right axis); (c) longitudinal and
+(d) lateral: the vehicle, the landing point and the points of rest for μ_min
+and μ_max along x and y, the actual point of rest, the candidates and the
+solutions. The x axes are linked and show |θ|/360°; a vertical cursor in
+every plot shows the selection's ejection time. The panel only reads the
+:class:`~core.result.Result` (SI) and converts it for display with
+:mod:`core.units`; it never computes physics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pyqtgraph as pg
+from numpy.typing import NDArray
+from pyqtgraph.GraphicsScene.mouseEvents import MouseClickEvent
+from PySide6.QtCore import QEvent, QObject, QPointF, QSignalBlocker, Qt
+from PySide6.QtGui import QPen
+from PySide6.QtWidgets import QGridLayout, QLabel, QSizePolicy, QVBoxLayout, QWidget
+
+from core import Result
+from core.tables import TEMPLATE_COLUMNS, format_number
+from core.units import Quantity, UnitSystem, unit_system
+
+from .document import Document
+from .selection import Selection
+
+FloatArray = NDArray[np.float64]
+
+PLOT_NAMES = ("roll_rate", "yaw", "longitudinal", "lateral")
+"""The keys of :attr:`PlotsPanel.plots`, in reading order (Figs 3, 4, 5, 6)."""
+
+TITLES = {
+    "roll_rate": "Roll rate (Fig 3)",
+    "yaw": "Yaw and yaw rate (Fig 4)",
+    "longitudinal": "Longitudinal: along the road (Fig 5)",
+    "lateral": "Lateral: across the road (Fig 6)",
+}
+
+# Okabe–Ito colours: distinct for colour-blind readers and in grey print.
+INK = "#202020"
+BLUE = "#0072B2"
+VERMILLION = "#D55E00"
+GREEN = "#009E73"
+ORANGE = "#E69F00"
+PURPLE = "#CC79A7"
+GREY = "#808080"
+STALE_INK = "#A0A0A0"
+CURSOR = "#C00060"
+
+DECIMALS: dict[Quantity, int] = {"length": 1, "rate": 1, "angle": 1, "time": 3, "roll": 3}
+"""Digits shown by the hover read-out, per quantity."""
+
+READOUT_AXIS = {"longitudinal": "along the road, x", "lateral": "across the road, y"}
+"""What the lengths the read-out lists measure, for the two point-of-rest plots."""
+
+_COLUMNS = {c.key: c for c in TEMPLATE_COLUMNS}
+
+
+def _pen(colour: str, style: Qt.PenStyle = Qt.PenStyle.SolidLine, width: float = 2.0,
+         dashes: list[float] | None = None) -> QPen:
+    pen = pg.mkPen(colour, width=width, style=style)
+    if dashes is not None:
+        pen.setDashPattern(dashes)
+    pen.setCosmetic(True)
+    return pen
+
+
+@dataclass(frozen=True)
+class Trace:
+    """One curve of a plot: a Curves field shown as a line.
+
+    key : attribute of :class:`~core.result.Curves` (SI); label : the legend
+    entry; quantity : how it is converted for display; pen : colour and dash.
+    """
+
+    key: str
+    label: str
+    quantity: Quantity
+    pen: QPen
+
+
+def _traces(axis: str) -> tuple[Trace, ...]:
+    """The lines of the longitudinal (``"x"``) or lateral (``"y"``) plot."""
+    return (
+        Trace(f"vehicle_{axis}", "vehicle", "length", _pen(INK)),
+        Trace(f"land_{axis}", "landing", "length",
+              _pen(BLUE, dashes=[1.0, 2.0])),
+        Trace(f"por_min_{axis}", "POR, μ_min", "length",
+              _pen(VERMILLION, dashes=[6.0, 2.0, 1.5, 2.0])),
+        Trace(f"por_max_{axis}", "POR, μ_max", "length",
+              _pen(GREEN, dashes=[3.0, 2.0])),
+    )
+
+
+ROLL_RATE_TRACE = Trace("roll_rate", "roll rate, interpolated × κ", "rate", _pen(BLUE))
+YAW_TRACE = Trace("yaw", "yaw, interpolated", "angle", _pen(INK))
+YAW_RATE_TRACE = Trace("yaw_rate", "yaw rate, interpolated", "rate",
+                       _pen(VERMILLION, dashes=[5.0, 3.0]))
+LINE_TRACES: dict[str, tuple[Trace, ...]] = {
+    "roll_rate": (ROLL_RATE_TRACE,),
+    "yaw": (YAW_TRACE, YAW_RATE_TRACE),
+    "longitudinal": _traces("x"),
+    "lateral": _traces("y"),
+}
+
+LEGEND_COLUMNS = {"roll_rate": 1, "yaw": 2, "longitudinal": 3, "lateral": 3}
+"""Legend entries per row (the plots of one row of the grid get as many legend rows)."""
+
+REST_PEN = _pen(PURPLE, dashes=[10.0, 5.0], width=1.5)
+SOLUTION_SIZE = 16.0
+SOLUTION_SELECTED_SIZE = 24.0
+
+
+def _style_plot(widget: pg.PlotWidget, title: str) -> None:
+    """White background, dark axes and text, a light grid."""
+    widget.setBackground("w")
+    item = widget.getPlotItem()
+    item.setTitle(title, color=INK, size="10pt")
+    for name in ("left", "bottom", "right"):
+        axis = item.getAxis(name)
+        axis.setPen(pg.mkPen(INK))
+        axis.setTextPen(pg.mkPen(INK))
+        axis.enableAutoSIPrefix(False)
+    item.showGrid(x=True, y=True, alpha=0.15)
+    item.setMenuEnabled(True)
+    widget.setAntialiasing(True)
+
+
+def _roll_direction_text(direction: float) -> str:
+    return "left-side leading" if direction < 0 else "right-side leading"
+
+
+class PlotsPanel(QWidget):
+    """Figs 3–6 of the paper over the roll number, linked to one selection.
+
+    ``plots`` maps ``"roll_rate"``, ``"yaw"``, ``"longitudinal"`` and
+    ``"lateral"`` to their :class:`pyqtgraph.PlotWidget`; ``curves[plot][key]``
+    holds each line (key a :class:`~core.result.Curves` field, ``"rest"`` the
+    actual point of rest, ``"templates"`` the template markers);
+    ``solution_markers`` and ``candidate_markers`` map ``"longitudinal"`` and
+    ``"lateral"`` to their scatter items; ``cursors`` the vertical cursor line
+    of each plot; ``stale_mark`` the banner shown while the case has problems;
+    ``readout`` the hover read-out under the plots.
+
+    Clicking a solution marker selects that solution; dragging a cursor (or
+    clicking an empty place in a plot) sets the selection's cursor time.
+    """
+
+    def __init__(self, document: Document, selection: Selection,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.selection = selection
+        self._result: Result | None = None
+        self._system: UnitSystem = unit_system(document.case.units)
+        self._roll: FloatArray = np.zeros(0)
+        self._times: FloatArray = np.zeros(0)
+        self._monotonic = True
+        self._moving_cursor = False
+        self._labels_key: tuple[str, str, str, bool] | None = None
+        self._hover: dict[str, list[tuple[str, Quantity, FloatArray]]] = {}
+
+        self.plots: dict[str, pg.PlotWidget] = {}
+        self.curves: dict[str, dict[str, pg.PlotDataItem]] = {}
+        self.cursors: dict[str, pg.InfiniteLine] = {}
+        self.legends: dict[str, pg.LegendItem] = {}
+        self.solution_markers: dict[str, pg.ScatterPlotItem] = {}
+        self.candidate_markers: dict[str, pg.ScatterPlotItem] = {}
+        self._build()
+
+        document.result_changed.connect(self._on_result_changed)
+        document.problems_changed.connect(self._on_problems_changed)
+        document.case_changed.connect(self._on_case_changed)
+        selection.changed.connect(self._on_selection_changed)
+        if document.result is not None:
+            self._on_result_changed(document.result)
+        self._on_problems_changed(document.problems)
+        self._on_selection_changed()
+
+    # Building ------------------------------------------------------------
+    def _build(self) -> None:
+        self.stale_mark = QLabel("stale — the case has problems; the plots show the last result")
+        self.stale_mark.setStyleSheet(
+            "QLabel { background: #FFF3CD; color: #7A4B00; border: 1px solid #E0B252;"
+            " padding: 3px 6px; font-weight: bold; }")
+        self.stale_mark.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.stale_mark.hide()
+        self.readout = QLabel()
+        self.readout.setTextFormat(Qt.TextFormat.PlainText)
+        self.readout.setWordWrap(True)
+        self.readout.setStyleSheet("QLabel { color: #202020; padding: 2px 4px; }")
+        # Two lines, always: a read-out that grew on hover would make the plots jump.
+        self.readout.setFixedHeight(2 * self.readout.fontMetrics().lineSpacing() + 8)
+        self.readout.setAlignment(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop)
+
+        grid = QGridLayout()
+        grid.setSpacing(4)
+        grid.setContentsMargins(0, 0, 0, 0)
+        for i, name in enumerate(PLOT_NAMES):
+            widget = pg.PlotWidget()
+            _style_plot(widget, TITLES[name])
+            widget.setMinimumSize(260, 180)
+            self.plots[name] = widget
+            self.curves[name] = {}
+            self.legends[name] = self._add_legend(name)
+            grid.addWidget(widget, i // 2, i % 2)
+        first = self.plots[PLOT_NAMES[0]].getPlotItem()
+        for name in PLOT_NAMES[1:]:
+            self.plots[name].getPlotItem().setXLink(first)
+
+        self._build_roll_rate()
+        self._build_yaw()
+        for name in ("longitudinal", "lateral"):
+            self._build_rest_plot(name)
+        for name in PLOT_NAMES:
+            self._build_cursor(name)
+            widget = self.plots[name]
+            widget.scene().sigMouseMoved.connect(
+                lambda pos, name=name: self._on_mouse_moved(name, pos))
+            widget.scene().sigMouseClicked.connect(
+                lambda ev, name=name: self._on_plot_clicked(name, ev))
+            widget.installEventFilter(self)
+
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(2, 2, 2, 2)
+        layout.setSpacing(3)
+        layout.addWidget(self.stale_mark)
+        layout.addLayout(grid, 1)
+        layout.addWidget(self.readout)
+
+    def _add_legend(self, name: str) -> pg.LegendItem:
+        """A legend under the plot's x axis, in two rows, so it never hides data."""
+        item = self.plots[name].getPlotItem()
+        legend = pg.LegendItem(offset=None, labelTextSize="8pt", labelTextColor=INK,
+                               colCount=LEGEND_COLUMNS[name], verSpacing=-8, horSpacing=4,
+                               frame=False)
+        legend.setSizePolicy(QSizePolicy.Policy.Fixed, QSizePolicy.Policy.Fixed)
+        legend.layout.setContentsMargins(0, 2, 0, 0)
+        item.layout.addItem(legend, 4, 1, alignment=Qt.AlignmentFlag.AlignHCenter)
+        item.legend = legend  # PlotItem.addItem lists named items in ``legend``
+        return legend
+
+    def _line(self, name: str, trace: Trace, view: pg.ViewBox | None = None) -> pg.PlotDataItem:
+        # Drawing about two samples a pixel, not all ~6000, makes a paint several
+        # times faster and looks the same ("peak" would thicken steep lines).
+        item = pg.PlotDataItem(pen=trace.pen, name=trace.label, connect="finite",
+                               antialias=True, autoDownsampleFactor=2.0)
+        if view is None:
+            self.plots[name].getPlotItem().addItem(item)
+        else:
+            view.addItem(item)
+            self.legends[name].addItem(item, trace.label)
+        item.setClipToView(True)  # after addItem, which sets the plot's own modes
+        item.setDownsampling(auto=True, method="subsample")
+        self.curves[name][trace.key] = item
+        return item
+
+    def _markers(self, name: str, key: str, label: str, colour: str, symbol: str = "o",
+                 view: pg.ViewBox | None = None) -> pg.PlotDataItem:
+        item = pg.PlotDataItem(pen=None, symbol=symbol, symbolSize=8, name=label,
+                               symbolPen=pg.mkPen(INK, width=1), symbolBrush=pg.mkBrush(colour),
+                               antialias=True)
+        if view is None:
+            self.plots[name].getPlotItem().addItem(item)
+        else:
+            view.addItem(item)
+            self.legends[name].addItem(item, label)
+        self.curves[name][key] = item
+        return item
+
+    def _build_roll_rate(self) -> None:
+        self._markers("roll_rate", "templates", "roll rate, templates (before κ)", ORANGE, "s")
+        self._line("roll_rate", ROLL_RATE_TRACE)
+
+    def _build_yaw(self) -> None:
+        item = self.plots["yaw"].getPlotItem()
+        self._markers("yaw", "templates", "yaw, templates", GREY, "s")
+        self._line("yaw", YAW_TRACE)
+        # Yaw rate on the right axis: a second view sharing the x axis.
+        self.yaw_rate_view = pg.ViewBox()
+        item.showAxis("right")
+        item.scene().addItem(self.yaw_rate_view)
+        item.getAxis("right").linkToView(self.yaw_rate_view)
+        self.yaw_rate_view.setXLink(item)
+        self._markers("yaw", "templates_rate", "yaw rate, templates", ORANGE, "t",
+                      view=self.yaw_rate_view)
+        self._line("yaw", YAW_RATE_TRACE, view=self.yaw_rate_view)
+        item.vb.sigResized.connect(self._on_yaw_resized)
+        self._on_yaw_resized()
+
+    def _build_rest_plot(self, name: str) -> None:
+        for trace in LINE_TRACES[name]:
+            self._line(name, trace)
+        rest = pg.PlotDataItem(pen=REST_PEN, name="actual POR", antialias=True)
+        self.plots[name].getPlotItem().addItem(rest)
+        self.curves[name]["rest"] = rest
+        candidates = pg.ScatterPlotItem(symbol="o", size=8, pen=pg.mkPen(INK, width=1.2),
+                                        brush=pg.mkBrush(255, 255, 255, 0), name="candidates",
+                                        antialias=True)
+        self.plots[name].getPlotItem().addItem(candidates)
+        self.candidate_markers[name] = candidates
+        solutions = pg.ScatterPlotItem(symbol="star", size=SOLUTION_SIZE,
+                                       pen=pg.mkPen(INK, width=1.2), brush=pg.mkBrush(ORANGE),
+                                       name="solutions", hoverable=True,
+                                       hoverPen=pg.mkPen(CURSOR, width=2), antialias=True)
+        solutions.setZValue(20)
+        solutions.sigClicked.connect(self._on_solution_clicked)
+        self.plots[name].getPlotItem().addItem(solutions)
+        self.solution_markers[name] = solutions
+
+    def _build_cursor(self, name: str) -> None:
+        line = pg.InfiniteLine(pos=0.0, angle=90, movable=True,
+                               pen=_pen(CURSOR, width=1.5),
+                               hoverPen=_pen(CURSOR, width=3.0))
+        line.setZValue(30)
+        line.sigPositionChanged.connect(self._on_cursor_moved)
+        self.plots[name].getPlotItem().addItem(line, ignoreBounds=True)
+        self.cursors[name] = line
+
+    # Queries -------------------------------------------------------------
+    def cursor_roll_number(self) -> float | None:
+        """The cursor's roll number |θ|/360° [rolls], or None when no time is selected."""
+        if self.selection.time is None:
+            return None
+        return float(self.cursors[PLOT_NAMES[0]].value())
+
+    def roll_number_at(self, t: float) -> float:
+        """|roll number| [rolls] at ejection time ``t`` [s] (interpolated)."""
+        if self._times.size == 0:
+            return 0.0
+        return float(np.interp(t, self._times, self._roll))
+
+    def time_at(self, roll_number: float) -> float:
+        """The ejection time [s] at |roll number| ``roll_number`` [rolls].
+
+        Interpolated on the monotonic |roll number| curve; if the roll ever
+        turns back, the time of the nearest sample.
+        """
+        if self._times.size == 0:
+            return 0.0
+        if self._monotonic:
+            return float(np.interp(roll_number, self._roll, self._times))
+        return float(self._times[int(np.argmin(np.abs(self._roll - roll_number)))])
+
+    def click_solution(self, index: int) -> None:
+        """Select solution ``index`` as a click on its marker does."""
+        if self._result is None or not 0 <= index < len(self._result.solutions):
+            raise IndexError(index)
+        self.selection.select_solution(index, self._result.solutions[index].t)
+
+    # Drawing -------------------------------------------------------------
+    def redraw(self) -> None:
+        """Put the document's last result into every plot (setData, no new items)."""
+        result = self._result
+        if result is None:
+            return
+        system = self._system
+        curves = result.curves
+        self._times = np.asarray(curves.t, dtype=float)
+        self._roll = np.abs(np.asarray(curves.roll_number, dtype=float))
+        self._monotonic = bool(np.all(np.diff(self._roll) >= 0.0))
+        x = self._roll
+        self._hover = {name: [] for name in PLOT_NAMES}
+        for name, traces in LINE_TRACES.items():
+            for trace in traces:
+                y = np.asarray(getattr(curves, trace.key), dtype=float) / system.factor(
+                    trace.quantity)
+                self.curves[name][trace.key].setData(x, y, connect="finite")
+                self._hover[name].append((trace.label, trace.quantity, y))
+
+        rows = result.templates
+        tx = np.array([abs(r.roll_number) for r in rows], dtype=float)
+        rate = system.factor("rate")
+        angle = system.factor("angle")
+        self.curves["roll_rate"]["templates"].setData(
+            tx, np.array([r.roll_rate for r in rows], dtype=float) / rate)
+        self.curves["yaw"]["templates"].setData(
+            tx, np.array([r.yaw for r in rows], dtype=float) / angle)
+        self.curves["yaw"]["templates_rate"].setData(
+            tx, np.array([r.yaw_rate for r in rows], dtype=float) / rate)
+        kappa = result.vehicle.roll_rate_scale
+        self.legends["roll_rate"].getLabel(self.curves["roll_rate"]["roll_rate"]).setText(
+            f"roll rate, interpolated × κ = {kappa:.4f}")
+
+        length = system.factor("length")
+        end = float(np.nanmax(x)) if x.size else 1.0
+        rest = {"longitudinal": result.case.rest.x, "lateral": result.case.rest.y}
+        candidates = {"longitudinal": result.longitudinal_candidates,
+                      "lateral": result.lateral_candidates}
+        for name in ("longitudinal", "lateral"):
+            por = rest[name] / length
+            self.curves[name]["rest"].setData([0.0, end], [por, por])
+            self.candidate_markers[name].setData(
+                [abs(c.roll_number) for c in candidates[name]],
+                [por] * len(candidates[name]))
+        self._draw_solutions()
+        self._draw_labels()
+        for line in self.cursors.values():
+            line.setBounds((0.0, end))
+        self._place_cursors()
+
+    def _draw_solutions(self) -> None:
+        result = self._result
+        if result is None:
+            return
+        length = self._system.factor("length")
+        chosen = self.selection.solution
+        sizes = [SOLUTION_SELECTED_SIZE if i == chosen else SOLUTION_SIZE
+                 for i in range(len(result.solutions))]
+        brushes = [pg.mkBrush(CURSOR if i == chosen else ORANGE)
+                   for i in range(len(result.solutions))]
+        pens = [pg.mkPen(INK, width=2.0 if i == chosen else 1.2)
+                for i in range(len(result.solutions))]
+        xs = [abs(s.roll_number) for s in result.solutions]
+        for name, attr in (("longitudinal", "rest_x"), ("lateral", "rest_y")):
+            ys = [getattr(s, attr) / length for s in result.solutions]
+            self.solution_markers[name].setData(
+                x=xs, y=ys, size=sizes, brush=brushes, pen=pens,
+                data=list(range(len(result.solutions))))
+
+    def _draw_labels(self) -> None:
+        result = self._result
+        system = self._system
+        direction = result.vehicle.roll_direction if result is not None else -1.0
+        bottom = f"roll number (rolls, {_roll_direction_text(direction)})"
+        length = system.label("length")
+        labels = {
+            "roll_rate": f"roll rate {_COLUMNS['roll_rate'].header(system)}",
+            "yaw": f"yaw {_COLUMNS['yaw'].header(system)}",
+            "longitudinal": f"x, along the road ({length})",
+            "lateral": f"y, to the left ({length})",
+        }
+        stale = self.document.stale and result is not None
+        key = (bottom, length, system.name, stale)
+        if key == self._labels_key:
+            return  # a new label makes every axis lay out and paint again
+        self._labels_key = key
+        colour = STALE_INK if stale else INK
+        for name in PLOT_NAMES:
+            item = self.plots[name].getPlotItem()
+            item.setLabel("bottom", bottom, color=INK)
+            item.setLabel("left", labels[name], color=INK)
+            title = TITLES[name] + ("  (stale)" if stale else "")
+            item.setTitle(title, color=colour, size="10pt")
+        self.plots["yaw"].getPlotItem().setLabel(
+            "right", f"yaw rate {_COLUMNS['yaw_rate'].header(system)}", color=VERMILLION)
+
+    def _place_cursors(self) -> None:
+        t = self.selection.time
+        faint = t is None
+        x = self.roll_number_at(t) if t is not None else self.cursors[PLOT_NAMES[0]].value()
+        for line in self.cursors.values():
+            with QSignalBlocker(line):
+                line.setValue(x)
+            line.setPen(_pen(GREY if faint else CURSOR, width=1.0 if faint else 1.5,
+                             dashes=[4.0, 4.0] if faint else None))
+            line.update()
+
+    # Reacting ------------------------------------------------------------
+    def _on_result_changed(self, result: Result) -> None:
+        self._result = result
+        self._system = unit_system(self.document.case.units)
+        self.redraw()
+        self._on_problems_changed(self.document.problems)
+
+    def _on_problems_changed(self, problems: list) -> None:
+        stale = self.document.stale
+        self.stale_mark.setVisible(stale)
+        if stale and self._result is None:
+            self.stale_mark.setText("the case has problems; nothing to plot yet")
+        else:
+            self.stale_mark.setText(
+                "stale — the case has problems; the plots show the last result")
+        self._draw_labels()
+
+    def _on_case_changed(self, case: object) -> None:
+        system = unit_system(self.document.case.units)
+        if system is not self._system:
+            self._system = system
+            self.redraw()
+
+    def _on_selection_changed(self) -> None:
+        self._draw_solutions()
+        if not self._moving_cursor:
+            self._place_cursors()
+        self._show_selection_readout()
+
+    def _on_cursor_moved(self, moved: pg.InfiniteLine) -> None:
+        x = float(moved.value())
+        for line in self.cursors.values():
+            if line is not moved:
+                with QSignalBlocker(line):
+                    line.setValue(x)
+        self._moving_cursor = True
+        try:
+            self.selection.set_cursor(self.time_at(x))
+        finally:
+            self._moving_cursor = False
+        self._place_cursors_pen()
+
+    def _place_cursors_pen(self) -> None:
+        for line in self.cursors.values():
+            line.setPen(_pen(CURSOR, width=1.5))
+
+    def _on_solution_clicked(self, item: pg.ScatterPlotItem, points: list,
+                             event: object) -> None:
+        if len(points) == 0 or self._result is None:
+            return
+        self.click_solution(int(points[0].data()))
+
+    def _on_plot_clicked(self, name: str, ev: MouseClickEvent) -> None:
+        """A left click on an empty place of a plot puts the cursor there."""
+        if self._result is None or ev.isAccepted() or ev.button() != Qt.MouseButton.LeftButton:
+            return
+        view = self.plots[name].getPlotItem().vb
+        pos = ev.scenePos()
+        if not view.sceneBoundingRect().contains(pos):
+            return
+        x = float(view.mapSceneToView(pos).x())
+        x = min(max(x, 0.0), float(self._roll[-1]) if self._roll.size else 0.0)
+        self.cursors[name].setValue(x)
+
+    def _on_yaw_resized(self) -> None:
+        main = self.plots["yaw"].getPlotItem().vb
+        self.yaw_rate_view.setGeometry(main.sceneBoundingRect())
+        self.yaw_rate_view.linkedViewChanged(main, self.yaw_rate_view.XAxis)
+
+    # The read-out --------------------------------------------------------
+    def _on_mouse_moved(self, name: str, pos: QPointF) -> None:
+        view = self.plots[name].getPlotItem().vb
+        if self._result is None or not view.sceneBoundingRect().contains(pos):
+            return
+        x = float(view.mapSceneToView(pos).x())
+        self.readout.setText(self.readout_text(name, x))
+
+    def readout_text(self, name: str, roll_number: float) -> str:
+        """What the hover read-out says for plot ``name`` at ``roll_number`` [rolls]."""
+        if self._roll.size == 0:
+            return ""
+        i = self._nearest(roll_number)
+        parts = [f"roll {format_number(self._roll[i], 3)}",
+                 f"t {format_number(self._times[i], 3)} s"]
+        if name in READOUT_AXIS:
+            parts.append(f"{READOUT_AXIS[name]}:")
+        for label, quantity, values in self._hover.get(name, []):
+            unit = self._system.label(quantity)
+            parts.append(f"{label} {format_number(values[i], DECIMALS.get(quantity, 2))} {unit}")
+        return "  ·  ".join(parts).replace(":  ·  ", ": ")
+
+    def _nearest(self, roll_number: float) -> int:
+        if self._monotonic:
+            j = int(np.searchsorted(self._roll, roll_number))
+            j = min(max(j, 1), self._roll.size - 1)
+            return j - 1 if roll_number - self._roll[j - 1] <= self._roll[j] - roll_number else j
+        return int(np.argmin(np.abs(self._roll - roll_number)))
+
+    def _show_selection_readout(self) -> None:
+        result = self._result
+        t = self.selection.time
+        if result is None or t is None:
+            self.readout.setText("Hover over a plot to read its values · drag the vertical "
+                                 "line or click in a plot to try an ejection time · click a "
+                                 "star to select a solution")
+            return
+        which = (f"solution {self.selection.solution + 1}"
+                 if self.selection.solution is not None else "cursor")
+        self.readout.setText(f"{which}: roll {format_number(self.roll_number_at(t), 3)}  ·  "
+                             f"t {format_number(t, 4)} s")
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:  # noqa: N802 (Qt's name)
+        if event.type() == QEvent.Type.Leave and watched in self.plots.values():
+            self._show_selection_readout()
+        return super().eventFilter(watched, event)
+

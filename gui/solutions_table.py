@@ -1,0 +1,266 @@
+"""The solutions table (the paper's Table 2): one row per ejection solution.
+
+The columns are :data:`core.tables.SOLUTION_COLUMNS`, shown in the case's
+units, after a leading ``#``. Clicking a row selects that solution everywhere
+(through :class:`~gui.selection.Selection`); selecting a solution elsewhere
+selects its row here. Below the rows a one-line summary counts the solutions,
+candidates and bands; when no ejection time matches the point of rest, the
+table says so instead of showing rows.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import (
+    QAbstractTableModel,
+    QItemSelection,
+    QItemSelectionModel,
+    QModelIndex,
+    QPersistentModelIndex,
+    QRect,
+    QSignalBlocker,
+    Qt,
+)
+from PySide6.QtGui import QBrush, QColor, QResizeEvent
+from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QLabel, QTableView, QWidget
+
+from core import Result
+from core.result import Solution
+from core.tables import SOLUTION_COLUMNS, format_number
+from core.units import US, UnitSystem, unit_system
+
+from .document import Document
+from .selection import Selection
+
+ModelIndex = QModelIndex | QPersistentModelIndex
+
+FADED = QColor(150, 150, 150)
+"""Text colour of the rows while the case has problems (the result is stale)."""
+
+STALE_TIP = ("The case has problems: these are the solutions of the last case that "
+             "solved, not of the case as edited.")
+
+
+def display_units(document: Document) -> UnitSystem:
+    """The unit system the case is shown in (US while its ``units`` is invalid)."""
+    try:
+        return unit_system(document.case.units)
+    except ValueError:
+        return unit_system(document.result.case.units) if document.result else US
+
+
+def _count(n: int, word: str) -> str:
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def summary_text(result: Result) -> str:
+    """'2 solutions · longitudinal: 14 candidates in 7 bands · lateral: …'."""
+    parts = [_count(len(result.solutions), "solution")]
+    for axis, candidates, bands in (
+            ("longitudinal", result.longitudinal_candidates, result.longitudinal_bands),
+            ("lateral", result.lateral_candidates, result.lateral_bands)):
+        parts.append(f"{axis}: {_count(len(candidates), 'candidate')} in "
+                     f"{_count(len(bands), 'band')}")
+    return " · ".join(parts)
+
+
+def no_solution_text(result: Result, system: UnitSystem) -> str:
+    """Why the table is empty, with the nearest miss when there is one."""
+    tolerance = system.from_si(result.case.rest.tolerance, "length")
+    unit = system.label("length")
+    text = (f"No ejection time brings the occupant within {format_number(tolerance, 1)} "
+            f"{unit} of the point of rest.")
+    if result.near_misses:
+        nearest = min(result.near_misses, key=lambda m: m.miss)
+        miss = system.from_si(nearest.miss, "length")
+        text += (f"\nThe nearest comes within {format_number(miss, 1)} {unit}, "
+                 f"at {abs(nearest.roll_number):.3f} rolls (t = {nearest.t:.3f} s).")
+    return text
+
+
+class SolutionsModel(QAbstractTableModel):
+    """Read-only rows of :class:`~core.result.Solution`, formatted by ``core.tables``.
+
+    Column 0 is the solution's number (1, 2, …); column ``c`` ≥ 1 is
+    ``SOLUTION_COLUMNS[c - 1]``. While ``stale`` the text is faded.
+    """
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._solutions: tuple[Solution, ...] = ()
+        self._system: UnitSystem = US
+        self._stale = False
+
+    def set_contents(self, solutions: tuple[Solution, ...], system: UnitSystem,
+                     stale: bool) -> None:
+        """Show ``solutions`` in ``system``'s units, faded when ``stale``."""
+        self.beginResetModel()
+        self._solutions = solutions
+        self._system = system
+        self._stale = stale
+        self.endResetModel()
+
+    def solution(self, row: int) -> Solution:
+        """The solution shown in ``row``."""
+        return self._solutions[row]
+
+    @property
+    def stale(self) -> bool:
+        """True while the rows are of an older case than the one edited."""
+        return self._stale
+
+    def rowCount(self, parent: ModelIndex = QModelIndex()) -> int:  # noqa: B008, N802
+        return 0 if parent.isValid() else len(self._solutions)
+
+    def columnCount(self, parent: ModelIndex = QModelIndex()) -> int:  # noqa: B008, N802
+        return 0 if parent.isValid() else 1 + len(SOLUTION_COLUMNS)
+
+    def flags(self, index: ModelIndex) -> Qt.ItemFlag:
+        if not index.isValid():
+            return Qt.ItemFlag.NoItemFlags
+        return Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
+
+    def data(self, index: ModelIndex, role: int = Qt.ItemDataRole.DisplayRole) -> object:
+        if not index.isValid():
+            return None
+        row, col = index.row(), index.column()
+        if role == Qt.ItemDataRole.DisplayRole:
+            if col == 0:
+                return str(row + 1)
+            return SOLUTION_COLUMNS[col - 1].text(self._solutions[row], self._system)
+        if role == Qt.ItemDataRole.TextAlignmentRole:
+            return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+        if role == Qt.ItemDataRole.ForegroundRole and self._stale:
+            return QBrush(FADED)
+        if role == Qt.ItemDataRole.ToolTipRole:
+            if self._stale:
+                return STALE_TIP
+            return "solution number" if col == 0 else SOLUTION_COLUMNS[col - 1].name
+        return None
+
+    def headerData(self, section: int, orientation: Qt.Orientation,  # noqa: N802
+                   role: int = Qt.ItemDataRole.DisplayRole) -> object:
+        if orientation != Qt.Orientation.Horizontal or not 0 <= section < self.columnCount():
+            return None
+        column = SOLUTION_COLUMNS[section - 1] if section else None
+        if role == Qt.ItemDataRole.DisplayRole:
+            if column is None:
+                return "#"
+            # Column.header's "symbol (unit)" on two lines keeps the columns narrow.
+            return column.header(self._system).replace(" (", "\n(", 1)
+        if role == Qt.ItemDataRole.ToolTipRole:
+            if column is None:
+                return "solution number"
+            unit = column.unit(self._system)
+            return f"{column.name} ({unit})" if unit else column.name
+        return None
+
+
+class SolutionsTable(QTableView):
+    """Table 2 of the paper for the document's result, linked to the selection.
+
+    Read-only, one whole row selected at a time. A summary line sits under
+    the rows (``summary``); a message over the empty table (``placeholder``)
+    says when there is no solution.
+    """
+
+    def __init__(self, document: Document, selection: Selection,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.selection = selection
+        self.summary = QLabel(self)
+        self.summary.setObjectName("solutionsSummary")
+        self.summary.setContentsMargins(6, 2, 6, 2)
+        self.summary.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.placeholder = QLabel(self.viewport())
+        self.placeholder.setObjectName("noSolution")
+        self.placeholder.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.placeholder.setWordWrap(True)
+        self.placeholder.setContentsMargins(12, 12, 12, 12)
+        self.placeholder.setStyleSheet("color: #555;")
+        self.placeholder.hide()
+
+        self.solutions_model = SolutionsModel(self)
+        self.setModel(self.solutions_model)
+        self.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        self.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
+        self.setWordWrap(False)
+        self.setAlternatingRowColors(True)
+        self.verticalHeader().hide()
+        header = self.horizontalHeader()
+        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        header.setStretchLastSection(False)
+        header.setHighlightSections(False)
+
+        self.selectionModel().selectionChanged.connect(self._on_rows_selected)
+        selection.changed.connect(self._on_selection_changed)
+        document.result_changed.connect(self._on_document_changed)
+        document.problems_changed.connect(self._on_document_changed)
+        document.case_changed.connect(self._on_document_changed)
+        self._on_document_changed()
+
+    # Reactions -------------------------------------------------------------
+    def _on_document_changed(self, *_: object) -> None:
+        result = self.document.result
+        system = display_units(self.document)
+        stale = self.document.stale
+        self.solutions_model.set_contents(result.solutions if result else (), system, stale)
+        if result is None:
+            message = "The case has problems; nothing solved yet." if stale else "Not solved yet."
+            self.summary.setText("")
+        else:
+            message = "" if result.solutions else no_solution_text(result, system)
+            suffix = " — out of date: the case has problems" if stale else ""
+            self.summary.setText(summary_text(result) + suffix)
+        self.summary.setToolTip(STALE_TIP if stale else "")
+        self.placeholder.setText(message)
+        self.placeholder.setVisible(bool(message))
+        self._place_overlays()
+        self._on_selection_changed()
+
+    def _on_selection_changed(self) -> None:
+        """Select the row of the selected solution (none when there is none)."""
+        rows = self.selectionModel()
+        index = self.selection.solution
+        with QSignalBlocker(rows):
+            if index is None or not 0 <= index < self.solutions_model.rowCount():
+                rows.clearSelection()
+            else:
+                rows.select(self.solutions_model.index(index, 0),
+                            QItemSelectionModel.SelectionFlag.ClearAndSelect
+                            | QItemSelectionModel.SelectionFlag.Rows)
+                rows.setCurrentIndex(self.solutions_model.index(index, 0),
+                                     QItemSelectionModel.SelectionFlag.NoUpdate)
+                self.scrollTo(self.solutions_model.index(index, 0))
+        self.viewport().update()  # the blocked signals would have repainted it
+
+    def _on_rows_selected(self, _selected: QItemSelection, _deselected: QItemSelection) -> None:
+        """A row clicked (or reached by the keys) selects its solution."""
+        rows = self.selectionModel().selectedRows()
+        if not rows:
+            self.selection.select_solution(None)
+            return
+        row = rows[0].row()
+        self.selection.select_solution(row, self.solutions_model.solution(row).t)
+
+    # Layout: the summary line under the rows, the message over them ---------
+    def updateGeometries(self) -> None:  # noqa: N802 (Qt's name)
+        # QTableView sets the viewport margins for its headers here; keep room
+        # below the rows for the summary line as well.
+        super().updateGeometries()
+        margins = self.viewportMargins()
+        height = self.summary.sizeHint().height()
+        if margins.bottom() != height:
+            self.setViewportMargins(margins.left(), margins.top(), margins.right(), height)
+        self._place_overlays()
+
+    def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802 (Qt's name)
+        super().resizeEvent(event)
+        self._place_overlays()
+
+    def _place_overlays(self) -> None:
+        area = self.viewport().geometry()
+        self.summary.setGeometry(QRect(area.left(), area.bottom() + 1, area.width(),
+                                       self.summary.sizeHint().height()))
+        self.placeholder.setGeometry(self.viewport().rect())

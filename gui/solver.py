@@ -1,0 +1,89 @@
+"""Solving the case as it is edited, without ever freezing the window.
+
+A solve of a typical case takes a few milliseconds, less than a frame, so it
+runs at once on the GUI thread and the plots follow the edit in the same
+frame. If one ever takes longer than a frame, the next ones run on a worker
+thread; while one runs, only the latest request waits, so the latest edit
+wins and no stale work piles up.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+
+from PySide6.QtCore import QObject, Signal
+
+from core import Case, CaseError, solve
+
+FRAME = 0.016
+"""A solve slower than this [s] sends the following ones to the worker thread."""
+
+
+class Solver(QObject):
+    """Solves cases on request; ``finished(case, result)`` or ``failed(case, problems)``."""
+
+    finished = Signal(object, object)
+    failed = Signal(object, list)
+    _done = Signal(object, object, float)
+
+    def __init__(self, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self._last_duration = 0.0
+        self._busy = False
+        self._waiting: Case | None = None
+        self._lock = threading.Lock()
+        self._done.connect(self._on_done)
+        self.background = False
+        """Always solve on the worker thread (tests and slow machines)."""
+
+    @property
+    def busy(self) -> bool:
+        """True while a solve runs on the worker thread."""
+        return self._busy
+
+    def request(self, case: Case) -> None:
+        """Solve ``case`` now, or as soon as the running solve ends."""
+        if not self.background and not self._busy and self._last_duration <= FRAME:
+            start = time.perf_counter()
+            outcome = _solve(case)
+            self._last_duration = time.perf_counter() - start
+            self._emit(case, outcome)
+            return
+        with self._lock:
+            if self._busy:
+                self._waiting = case
+                return
+            self._busy = True
+        self._start(case)
+
+    def _start(self, case: Case) -> None:
+        def work() -> None:
+            start = time.perf_counter()
+            outcome = _solve(case)
+            self._done.emit(case, outcome, time.perf_counter() - start)
+
+        threading.Thread(target=work, name="otm-solve", daemon=True).start()
+
+    def _on_done(self, case: Case, outcome: object, duration: float) -> None:
+        self._last_duration = duration
+        self._emit(case, outcome)
+        with self._lock:
+            waiting, self._waiting = self._waiting, None
+            if waiting is None:
+                self._busy = False
+                return
+        self._start(waiting)
+
+    def _emit(self, case: Case, outcome: object) -> None:
+        if isinstance(outcome, CaseError):
+            self.failed.emit(case, outcome.problems)
+        else:
+            self.finished.emit(case, outcome)
+
+
+def _solve(case: Case) -> object:
+    try:
+        return solve(case)
+    except CaseError as exc:
+        return exc

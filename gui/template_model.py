@@ -1,0 +1,446 @@
+"""The template table (the paper's Table 1) as a Qt model over the document.
+
+:class:`TemplateTableModel` shows one row per template and a last Σ row
+(roll time and roll distance). Its columns are :func:`core.tables.template_columns`
+of the case: the inputs (Δs or x, y, θ, ψ) come from the case and are
+editable; the derived columns (Δt, ṡ, α, θ̇, ψ̇, and Δs when positions are
+typed) come from the document's last :class:`~core.result.Result`, on a grey
+background, faded and italic while that result is older than the case.
+
+Everything is shown in the case's unit system (:mod:`core.units`) and stored
+in SI: typed text is parsed here, in display units, and written through
+:meth:`gui.document.Document.edit` with :func:`core.edit.set_template_values`.
+A text that is not a number becomes a *draft* of the document (shown red,
+listed as a problem, never lost). An empty cell is NaN in the case, the way
+:func:`core.edit.set_template_values` leaves cells that nothing filled: it is
+shown empty and red ("is empty") and counts as one undoable edit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, QObject, QPersistentModelIndex, Qt
+from PySide6.QtGui import QColor, QFont, QGuiApplication, QPalette
+
+from core import Case, Problem
+from core.edit import TEMPLATE_FIELDS, set_template_values
+from core.tables import Column, format_number, template_columns
+from core.units import SI, US, Quantity, UnitSystem, tidy, unit_system
+
+from .document import Document
+
+AnyIndex = QModelIndex | QPersistentModelIndex
+
+PROBLEM_BACKGROUND = QColor(255, 218, 218)
+"""Background of a cell that validation flags or whose text is not a number."""
+
+PROBLEM_TEXT = QColor(176, 0, 0)
+"""Text colour of such a cell."""
+
+EMPTY_MESSAGE = "is empty"
+"""What a problem says about a template cell that holds no number (NaN)."""
+
+
+def input_keys(path_input: str) -> tuple[str, ...]:
+    """The template fields a user types for ``path_input`` ("ds_y" or "xy")."""
+    lead = "x" if path_input == "xy" else "ds"
+    return (lead, "y", "roll", "yaw")
+
+
+def full_text(value: float | None) -> str:
+    """``value`` (display units) with all its meaningful digits: ``30.1``, not
+    ``30.099999999999998``; "" when there is no number."""
+    if value is None or not math.isfinite(value):
+        return ""
+    text = f"{tidy(value, 12):.12g}"
+    return "0" if text == "-0" else text
+
+
+def parse_value(text: str, quantity: Quantity, system: UnitSystem) -> float | None:
+    """The SI value of a typed cell text, NaN for an empty text, None if it is no number.
+
+    The number is in ``system``'s display unit; a unit suffix of either unit
+    system converts from that one (``9.2 m`` in a case in feet, ``-45°``).
+    A decimal comma (``-1,86``) and the typographic minus of a PDF (``−1.86``)
+    are read too.
+    """
+    t = text.replace("\u2212", "-").replace("\u00a0", " ").strip()
+    if not t:
+        return math.nan
+    shown_in = system
+    for candidate in (system, SI if system is US else US):
+        label = candidate.label(quantity)
+        if label and t.endswith(label):
+            t, shown_in = t[: -len(label)].strip(), candidate
+            break
+    else:
+        if quantity in ("angle", "rate") and t.endswith("°"):
+            t = t[:-1].strip()
+    if "," in t and "." not in t and t.count(",") == 1:
+        t = t.replace(",", ".")
+    try:
+        number = float(t)
+    except ValueError:
+        return None
+    if not math.isfinite(number):
+        return None
+    return shown_in.to_si(number, quantity)
+
+
+class TemplateTableModel(QAbstractTableModel):
+    """Table 1 over ``document``: templates as rows, the Σ row last.
+
+    Rows ``0 … n−1`` are the templates (``n = len(document.case.templates)``),
+    row ``n`` the Σ row. Columns follow ``core.tables.template_columns`` of the
+    case's ``path_input``. The model refreshes itself on the document's
+    ``case_changed``, ``result_changed`` and ``problems_changed``.
+    """
+
+    def __init__(self, document: Document, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self._case = document.case
+        self._columns = template_columns(self._case.path_input)
+        self._system = self._system_of(self._case)
+        self._problems: dict[tuple[int, str], list[str]] = {}
+        self._collect_problems()
+        document.case_changed.connect(self._on_case_changed)
+        document.result_changed.connect(self._on_result_changed)
+        document.problems_changed.connect(self._on_problems_changed)
+
+    # The column specification ------------------------------------------
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        """The shown columns, from ``core.tables``."""
+        return self._columns
+
+    @property
+    def system(self) -> UnitSystem:
+        """The case's display units."""
+        return self._system
+
+    @property
+    def template_count(self) -> int:
+        """Number of template rows (the Σ row comes after them)."""
+        return len(self._case.templates)
+
+    @property
+    def sum_row(self) -> int:
+        """Index of the Σ row."""
+        return self.template_count
+
+    def column_of(self, key: str) -> int | None:
+        """The column showing the template field or result key ``key``."""
+        for i, col in enumerate(self._columns):
+            if col.key == key:
+                return i
+        return None
+
+    def is_input_column(self, column: int) -> bool:
+        """True where the user types the column's numbers."""
+        return (0 <= column < len(self._columns)
+                and self._columns[column].key in input_keys(self._case.path_input))
+
+    def input_columns(self) -> list[int]:
+        """The editable columns, left to right."""
+        return [i for i in range(len(self._columns)) if self.is_input_column(i)]
+
+    def is_input(self, index: AnyIndex) -> bool:
+        """True for a template cell that the user types."""
+        return (index.isValid() and index.row() < self.template_count
+                and self.is_input_column(index.column()))
+
+    def symbol_of(self, field: str) -> str:
+        """The header symbol of a template field ("ds" → "Δs")."""
+        col = self.column_of(field)
+        return self._columns[col].symbol if col is not None else field
+
+    # Qt's model interface ------------------------------------------------
+    def rowCount(self, parent: AnyIndex = QModelIndex()) -> int:  # noqa: B008, N802
+        return 0 if parent.isValid() else self.template_count + 1
+
+    def columnCount(self, parent: AnyIndex = QModelIndex()) -> int:  # noqa: B008, N802
+        return 0 if parent.isValid() else len(self._columns)
+
+    def headerData(self, section: int, orientation: Qt.Orientation,  # noqa: N802
+                   role: int = Qt.ItemDataRole.DisplayRole) -> Any:
+        if orientation == Qt.Orientation.Vertical:
+            if role == Qt.ItemDataRole.DisplayRole:
+                return "Σ" if section == self.template_count else str(section)
+            return None
+        if not 0 <= section < len(self._columns):
+            return None
+        col = self._columns[section]
+        if role == Qt.ItemDataRole.DisplayRole:
+            return col.header(self._system)
+        if role == Qt.ItemDataRole.ToolTipRole:
+            kind = "typed" if self.is_input_column(section) else "computed (read-only)"
+            unit = col.unit(self._system)
+            return f"{col.name}{f' [{unit}]' if unit else ''}; {kind}"
+        return None
+
+    def flags(self, index: AnyIndex) -> Qt.ItemFlag:
+        if not index.isValid():
+            return Qt.ItemFlag.NoItemFlags
+        flags = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
+        if self.is_input(index):
+            flags |= Qt.ItemFlag.ItemIsEditable
+        return flags
+
+    def data(self, index: AnyIndex, role: int = Qt.ItemDataRole.DisplayRole) -> Any:
+        if not index.isValid():
+            return None
+        row, column = index.row(), index.column()
+        col = self._columns[column]
+        if role == Qt.ItemDataRole.DisplayRole:
+            return self._display(row, column)
+        if role == Qt.ItemDataRole.EditRole:
+            return self.cell_text(row, column)
+        if role == Qt.ItemDataRole.TextAlignmentRole:
+            if col.key == "point":
+                return Qt.AlignmentFlag.AlignCenter
+            return Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter
+        if role == Qt.ItemDataRole.ToolTipRole:
+            return self._tooltip(row, column)
+        if role == Qt.ItemDataRole.BackgroundRole:
+            if self._cell_problems(row, col):
+                return PROBLEM_BACKGROUND
+            if not self.is_input(index):
+                return QGuiApplication.palette().color(QPalette.ColorRole.Window)
+            return None
+        if role == Qt.ItemDataRole.ForegroundRole:
+            if self._cell_problems(row, col):
+                return PROBLEM_TEXT
+            if self._faded(row, col):
+                return QGuiApplication.palette().color(
+                    QPalette.ColorGroup.Disabled, QPalette.ColorRole.Text)
+            return None
+        if role == Qt.ItemDataRole.FontRole:
+            bold, italic = row == self.sum_row, self._faded(row, col)
+            if not (bold or italic):
+                return None
+            font = QFont(QGuiApplication.font())
+            font.setBold(bold)
+            font.setItalic(italic)
+            return font
+        return None
+
+    def setData(self, index: AnyIndex, value: Any,  # noqa: N802
+                role: int = Qt.ItemDataRole.EditRole) -> bool:
+        if role != Qt.ItemDataRole.EditRole or not self.is_input(index):
+            return False
+        col = self._columns[index.column()]
+        self.set_texts([(index.row(), index.column(), str(value))],
+                       f"Edit {col.symbol} of template {index.row()}")
+        return True
+
+    # Reading cells -------------------------------------------------------
+    def input_value(self, row: int, key: str) -> float | None:
+        """The case's value of template ``row``'s field ``key`` [SI], None if absent."""
+        if not 0 <= row < self.template_count:
+            return None
+        value = getattr(self._case.templates[row], key)
+        return None if value is None else float(value)
+
+    def shown_value(self, row: int, column: int) -> float | None:
+        """The number in a cell, in display units (None where there is none)."""
+        col = self._columns[column]
+        if row == self.sum_row:
+            summary = self._summary_si(col.key)
+            return None if summary is None else self._system.from_si(summary, col.quantity)
+        if col.key == "point":
+            return float(row)
+        if self.is_input_column(column):
+            value = self.input_value(row, col.key)
+            return None if value is None else self._system.from_si(value, col.quantity)
+        derived = self._derived_row(row)
+        return None if derived is None else col.value(derived, self._system)
+
+    def cell_text(self, row: int, column: int) -> str:
+        """The cell at full precision in display units, as an editor or a copy
+        shows it; a draft's text as typed; "" for no number."""
+        col = self._columns[column]
+        if row < self.template_count and self.is_input_column(column):
+            draft = self.document.drafts.get((row, col.key))
+            if draft is not None:
+                return draft
+        if col.key == "point" and row < self.template_count:
+            return str(row)
+        return full_text(self.shown_value(row, column))
+
+    def _display(self, row: int, column: int) -> str:
+        col = self._columns[column]
+        if col.key == "point":
+            return "Σ" if row == self.sum_row else str(row)
+        if row < self.template_count and self.is_input_column(column):
+            draft = self.document.drafts.get((row, col.key))
+            if draft is not None:
+                return draft
+            value = self.shown_value(row, column)
+            return "" if value is None or not math.isfinite(value) else \
+                format_number(value, col.decimals)
+        if row == self.sum_row and self._summary_si(col.key) is None:
+            return ""
+        value = self.shown_value(row, column)
+        return "—" if value is None else format_number(value, col.decimals)
+
+    def _derived_row(self, row: int) -> object | None:
+        result = self.document.result
+        if result is None or len(result.templates) != self.template_count:
+            return None
+        return result.templates[row]
+
+    def _summary_si(self, key: str) -> float | None:
+        """The Σ row's number for column ``key`` [SI], None if it has none there."""
+        if key not in ("dt", "ds"):
+            return None
+        result = self.document.result
+        if result is None:
+            return math.nan
+        return result.vehicle.roll_time if key == "dt" else result.vehicle.roll_distance
+
+    def _faded(self, row: int, col: Column) -> bool:
+        """A derived number from a result older than the case."""
+        if col.key == "point" or (row < self.template_count and col.key in
+                                  input_keys(self._case.path_input)):
+            return False
+        result = self.document.result
+        return result is not None and (self.document.stale or result.case is not self._case)
+
+    def _tooltip(self, row: int, column: int) -> str:
+        col = self._columns[column]
+        messages = self._cell_problems(row, col)
+        if messages:
+            return "\n".join(messages)
+        if col.key == "point":
+            return "the sums over all templates" if row == self.sum_row else col.name
+        text = self.cell_text(row, column)
+        unit = col.unit(self._system)
+        tip = f"{col.name}: {text} {unit}".rstrip() if text else col.name
+        if self._faded(row, col):
+            tip += "\n(from the last result that solved; the case has changed since)"
+        return tip
+
+    # Problems ------------------------------------------------------------
+    def _cell_problems(self, row: int, col: Column) -> list[str]:
+        return self._problems.get((row, col.key), []) if row < self.template_count else []
+
+    def problem_text(self, problem: Problem) -> str:
+        """How a problem reads in a list: ``template 3, Δs: must be greater than 0``."""
+        if problem.row is not None and problem.field in TEMPLATE_FIELDS:
+            return (f"template {problem.row}, {self.symbol_of(problem.field)}: "
+                    f"{self.problem_message(problem)}")
+        return str(problem)
+
+    def problem_message(self, problem: Problem) -> str:
+        """The problem's message; "is empty" for a template cell without a number."""
+        if problem.row is not None and problem.field in TEMPLATE_FIELDS:
+            value = self.input_value(problem.row, problem.field)
+            draft = self.document.drafts.get((problem.row, problem.field))
+            if draft is None and value is not None and math.isnan(value):
+                return EMPTY_MESSAGE
+        return problem.message
+
+    def _collect_problems(self) -> None:
+        self._problems = {}
+        for p in self.document.problems:
+            if p.row is not None and p.field is not None:
+                self._problems.setdefault((p.row, p.field), []).append(self.problem_message(p))
+
+    # Writing cells -------------------------------------------------------
+    def parse(self, text: str, column: int) -> float | None:
+        """The SI value of ``text`` typed in ``column`` (NaN: empty; None: not a number)."""
+        return parse_value(text, self._columns[column].quantity, self._system)
+
+    def set_texts(self, cells: Iterable[tuple[int, int, str]], text: str) -> bool:
+        """Write typed texts ``(row, column, text)`` as ONE undoable edit called ``text``.
+
+        Cells outside the input columns are skipped; rows past the end are
+        added. A text that is not a number is kept as a draft of its cell;
+        a number equal to what the cell shows at full precision leaves the
+        exact stored value alone, so copy and paste never drift. Returns
+        True if anything changed.
+        """
+        case = self._case
+        values: list[tuple[int, str, float]] = []
+        good: list[tuple[int, str]] = []
+        bad: list[tuple[int, str, str]] = []
+        for row, column, typed in cells:
+            if row < 0 or not self.is_input_column(column):
+                continue
+            key = self._columns[column].key
+            value = self.parse(typed, column)
+            if value is None:
+                bad.append((row, key, typed))
+                if row >= len(case.templates):
+                    values.append((row, key, math.nan))  # the row must exist for the draft
+                continue
+            good.append((row, key))
+            if not self._same(row, column, value):
+                values.append((row, key, value))
+        drafts = self.document.drafts
+        changes = bool(values) or any(k in drafts for k in good) or \
+            any(drafts.get((r, k)) != t for r, k, t in bad)
+        if values:
+            self.document.edit(set_template_values(case, values), text)
+        for row, key in good:
+            if (row, key) in drafts:
+                self.document.clear_draft(row, key)
+        for row, key, typed in bad:
+            if drafts.get((row, key)) != typed:
+                self.document.set_draft(row, key, typed)
+        return changes
+
+    def _same(self, row: int, column: int, value: float) -> bool:
+        """Whether SI ``value`` is what the cell holds, to the digits it shows in full."""
+        if row >= self.template_count:
+            return False
+        key = self._columns[column].key
+        old = self.input_value(row, key)
+        if old is None:
+            return False
+        if math.isnan(old) or math.isnan(value):
+            return math.isnan(old) and math.isnan(value)
+        quantity = self._columns[column].quantity
+        return full_text(self._system.from_si(old, quantity)) == \
+            full_text(self._system.from_si(value, quantity))
+
+    # Keeping up with the document ----------------------------------------
+    @staticmethod
+    def _system_of(case: Case) -> UnitSystem:
+        try:
+            return unit_system(case.units)
+        except ValueError:
+            return US
+
+    def _on_case_changed(self, case: Case) -> None:
+        old = self._case
+        reshape = (len(case.templates) != len(old.templates)
+                   or case.path_input != old.path_input)
+        if reshape:
+            self.beginResetModel()
+        self._case = case
+        self._columns = template_columns(case.path_input)
+        self._system = self._system_of(case)
+        self._collect_problems()
+        if reshape:
+            self.endResetModel()
+            return
+        if case.units != old.units:
+            self.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, len(self._columns) - 1)
+        self._all_changed()
+
+    def _on_result_changed(self, _result: object) -> None:
+        self._all_changed()
+
+    def _on_problems_changed(self, _problems: Sequence[Problem]) -> None:
+        self._collect_problems()
+        self._all_changed()
+
+    def _all_changed(self) -> None:
+        if self.rowCount() and self.columnCount():
+            self.dataChanged.emit(self.index(0, 0),
+                                  self.index(self.rowCount() - 1, self.columnCount() - 1))

@@ -1,0 +1,76 @@
+"""Speed of the application (prints figures; asserts nothing).
+
+    python tests/benchmarks/bench_gui.py
+
+Targets: cold start to the window shown with the example ≤ 1.5 s; median
+time from a cell edit to all plots redrawn ≤ 30 ms; peak memory ≤ 250 MB.
+Runs offscreen unless QT_QPA_PLATFORM says otherwise.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+CHILD = r"""
+import os, resource, statistics, sys, time
+sys.path.insert(0, {root!r})
+from gui.app import make_app
+app = make_app()
+from gui.main_window import MainWindow
+window = MainWindow()
+window.show()
+app.processEvents()
+print("shown", flush=True)
+from core.edit import set_template_values
+from core.units import FOOT
+doc = window.document
+times = []
+for i in range(60):
+    case = doc.case
+    ds = case.templates[5].ds + (0.1 if i % 2 == 0 else -0.1) * FOOT
+    start = time.perf_counter()
+    window.templates.model.setData(window.templates.model.index(5, 2), f"{{ds / FOOT:.4f}}")
+    app.processEvents()
+    window.repaint()
+    times.append(time.perf_counter() - start)
+    assert doc.result is not None and not doc.stale
+print("edit", statistics.median(times[5:]), flush=True)
+print("rss", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, flush=True)
+"""
+
+
+def main() -> None:
+    env = dict(os.environ)
+    env.setdefault("QT_QPA_PLATFORM", "offscreen")
+    starts = []
+    edit = rss = 0.0
+    for _ in range(3):
+        start = time.perf_counter()
+        proc = subprocess.Popen([sys.executable, "-c", CHILD.format(root=str(ROOT))],
+                                stdout=subprocess.PIPE, text=True, env=env)
+        assert proc.stdout is not None
+        for line in proc.stdout:
+            word, *rest = line.split()
+            if word == "shown":
+                starts.append(time.perf_counter() - start)
+            elif word == "edit":
+                edit = float(rest[0])
+            elif word == "rss":
+                rss = float(rest[0])
+        if proc.wait() != 0:
+            raise SystemExit("the application failed")
+    print(f"cold start to window shown: median {statistics.median(starts):.2f} s "
+          f"(runs: {', '.join(f'{s:.2f}' for s in starts)})")
+    print(f"cell edit to all plots redrawn: median {edit * 1e3:.1f} ms")
+    print(f"peak memory: {rss / 1024:.0f} MB")
+
+
+if __name__ == "__main__":
+    main()

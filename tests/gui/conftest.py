@@ -1,0 +1,27 @@
+"""Fixtures for the GUI tests (pytest-qt, offscreen)."""
+
+from __future__ import annotations
+
+import pytest
+
+from core.casefile import read_example
+from gui.document import Document
+from gui.selection import Selection
+
+
+@pytest.fixture
+def example_case():
+    """The bundled paper case."""
+    return read_example()[0]
+
+
+@pytest.fixture
+def document(qtbot, example_case):
+    """A document holding the paper case, solved."""
+    return Document(example_case)
+
+
+@pytest.fixture
+def selection(qtbot):
+    """An empty selection."""
+    return Selection()

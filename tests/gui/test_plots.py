@@ -1,0 +1,218 @@
+"""The four linked plots (Figs 3–6) against the paper case's Result.
+
+The paper case is in feet (units "us"); the Result is SI, so every length
+the plots show is the Result's value divided by one foot.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QMouseEvent
+from PySide6.QtWidgets import QApplication
+
+from core import edit
+from core.units import FOOT
+from gui.plots import PLOT_NAMES, PlotsPanel
+
+
+@pytest.fixture
+def panel(qtbot, document, selection):
+    """The plots of the paper case, shown at about the main window's size."""
+    widget = PlotsPanel(document, selection)
+    qtbot.addWidget(widget)
+    widget.resize(900, 650)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.grab()  # lay out and auto-range every plot before mapping positions
+    return widget
+
+
+def _edit(qtbot, document, case, text="edit"):
+    """Make ``case`` the document's case and wait for its result."""
+    with qtbot.waitSignal(document.result_changed, timeout=10000):
+        document.edit(case, text)
+
+
+def _data(item):
+    x, y = item.getOriginalDataset()
+    return np.asarray(x), np.asarray(y)
+
+
+def _widget_pos(panel, name, x, y, view=None):
+    """Where data point (x, y) of plot ``name`` is in its viewport [px]."""
+    widget = panel.plots[name]
+    view = view or widget.getPlotItem().vb
+    return widget.mapFromScene(view.mapViewToScene(QPointF(x, y)))
+
+
+def _mouse(widget, kind, pos: QPoint, buttons):
+    """Send one mouse event to a plot's viewport (QTest cannot hold a button while moving)."""
+    button = Qt.MouseButton.NoButton if kind == QEvent.Type.MouseMove else Qt.MouseButton.LeftButton
+    local = QPointF(pos)
+    event = QMouseEvent(kind, local, widget.viewport().mapToGlobal(local), button, buttons,
+                        Qt.KeyboardModifier.NoModifier)
+    QApplication.sendEvent(widget.viewport(), event)
+
+
+def test_rest_plots_carry_the_results_curves_in_feet(panel, document):
+    result = document.result
+    roll = np.abs(result.curves.roll_number)
+    for name, axis in (("longitudinal", "x"), ("lateral", "y")):
+        for key in (f"vehicle_{axis}", f"land_{axis}", f"por_min_{axis}", f"por_max_{axis}"):
+            x, y = _data(panel.curves[name][key])
+            np.testing.assert_allclose(x, roll)
+            np.testing.assert_allclose(y, getattr(result.curves, key) / FOOT, equal_nan=True)
+        assert np.isnan(_data(panel.curves[name][f"por_min_{axis}"])[1]).any()  # gaps
+    # Fig 3: template rates before κ as markers, the κ-scaled curve as the line.
+    x, y = _data(panel.curves["roll_rate"]["templates"])
+    np.testing.assert_allclose(x, [abs(r.roll_number) for r in result.templates])
+    np.testing.assert_allclose(y, np.degrees([r.roll_rate for r in result.templates]))
+    np.testing.assert_allclose(_data(panel.curves["roll_rate"]["roll_rate"])[1],
+                               np.degrees(result.curves.roll_rate))
+    assert panel.plots["longitudinal"].getPlotItem().getAxis("bottom").labelText == (
+        "roll number (rolls, left-side leading)")
+    assert "(ft)" in panel.plots["longitudinal"].getPlotItem().getAxis("left").labelText
+
+
+def test_two_solution_markers_at_the_solutions_roll_numbers(panel, document):
+    solutions = document.result.solutions
+    assert len(solutions) == 2
+    for name, attr in (("longitudinal", "rest_x"), ("lateral", "rest_y")):
+        x, y = panel.solution_markers[name].getData()
+        np.testing.assert_allclose(x, [1.946, 3.653], atol=5e-4)  # Table 2, θ (roll #)
+        np.testing.assert_allclose(y, [getattr(s, attr) / FOOT for s in solutions])
+    x, y = panel.candidate_markers["longitudinal"].getData()
+    assert len(x) == len(document.result.longitudinal_candidates) == 14
+    np.testing.assert_allclose(y, document.case.rest.x / FOOT)
+
+
+def test_clicking_a_solution_marker_selects_it_and_moves_every_cursor(qtbot, panel, document,
+                                                                       selection):
+    second = document.result.solutions[1]
+    widget = panel.plots["lateral"]
+    pos = _widget_pos(panel, "lateral", abs(second.roll_number), second.rest_y / FOOT)
+    qtbot.mouseMove(widget.viewport(), pos)
+    qtbot.mouseClick(widget.viewport(), Qt.MouseButton.LeftButton, pos=pos)
+    assert selection.solution == 1
+    assert selection.time == pytest.approx(second.t)
+    for name in PLOT_NAMES:
+        assert panel.cursors[name].value() == pytest.approx(abs(second.roll_number), abs=1e-3)
+    assert panel.cursor_roll_number() == pytest.approx(3.653, abs=5e-4)
+    sizes = [p.size() for p in panel.solution_markers["longitudinal"].points()]
+    assert sizes[1] > sizes[0]  # the selected one is highlighted in the other plot too
+
+
+def test_a_selection_made_elsewhere_moves_every_cursor(panel, document, selection):
+    assert panel.cursor_roll_number() is None
+    first = document.result.solutions[0]
+    selection.select_solution(0, first.t)
+    for name in PLOT_NAMES:
+        assert panel.cursors[name].value() == pytest.approx(1.946, abs=5e-4)
+    sizes = [p.size() for p in panel.solution_markers["lateral"].points()]
+    assert sizes[0] > sizes[1]
+    selection.clear()
+    sizes = [p.size() for p in panel.solution_markers["lateral"].points()]
+    assert sizes[0] == sizes[1]
+    assert panel.cursor_roll_number() is None
+
+
+def test_dragging_the_cursor_sets_the_selection_time(qtbot, panel, document, selection):
+    curves = document.result.curves
+    roll = np.abs(curves.roll_number)
+    selection.select_solution(0, document.result.solutions[0].t)
+    widget = panel.plots["yaw"]
+    start = _widget_pos(panel, "yaw", panel.cursors["yaw"].value(), -100.0)
+    end = _widget_pos(panel, "yaw", 2.5, -100.0)
+    none, left = Qt.MouseButton.NoButton, Qt.MouseButton.LeftButton
+    _mouse(widget, QEvent.Type.MouseMove, start, none)
+    qtbot.wait(20)  # pyqtgraph drops moves closer together than 10 ms
+    _mouse(widget, QEvent.Type.MouseButtonPress, start, left)
+    for k in range(1, 6):
+        qtbot.wait(20)
+        _mouse(widget, QEvent.Type.MouseMove, start + (end - start) * (k / 5), left)
+    _mouse(widget, QEvent.Type.MouseButtonRelease, end, none)
+    dragged = panel.cursors["yaw"].value()
+    assert dragged == pytest.approx(2.5, abs=0.02)
+    assert selection.solution is None  # a cursor, no longer a solution
+    assert selection.time == pytest.approx(np.interp(dragged, roll, curves.t), abs=1e-9)
+    for name in PLOT_NAMES:
+        assert panel.cursors[name].value() == pytest.approx(dragged)
+    # Setting a cursor's value (the keyboard, a script) does the same.
+    panel.cursors["lateral"].setValue(3.0)
+    assert selection.time == pytest.approx(np.interp(3.0, roll, curves.t))
+    assert panel.cursors["roll_rate"].value() == pytest.approx(3.0)
+
+
+def test_x_axes_are_linked(panel):
+    panel.plots["lateral"].setXRange(1.0, 2.0, padding=0.0)
+    for name in PLOT_NAMES:
+        x0, x1 = panel.plots[name].getPlotItem().vb.viewRange()[0]
+        assert (x0, x1) == (pytest.approx(1.0), pytest.approx(2.0)), name
+    assert panel.yaw_rate_view.viewRange()[0] == [pytest.approx(1.0), pytest.approx(2.0)]
+
+
+def test_an_invalid_edit_keeps_the_last_result_marked_stale(qtbot, panel, document):
+    before = _data(panel.curves["longitudinal"]["por_min_x"])[1].copy()
+    assert panel.stale_mark.isHidden()
+    with qtbot.waitSignal(document.problems_changed):
+        document.edit(edit.set_field(document.case, "vehicle.drag_factor", 0.0), "μ")
+    assert document.stale
+    np.testing.assert_array_equal(_data(panel.curves["longitudinal"]["por_min_x"])[1], before)
+    assert panel.stale_mark.isVisible()
+    assert "stale" in panel.stale_mark.text()
+    assert "stale" in panel.plots["lateral"].getPlotItem().titleLabel.text
+    document.undo_stack.undo()
+    qtbot.waitUntil(lambda: not document.stale)
+    assert panel.stale_mark.isHidden()
+
+
+def test_an_edit_that_changes_the_result_updates_the_plots(qtbot, panel, document):
+    case = document.case
+    old_solutions = [s.t for s in document.result.solutions]
+    _edit(qtbot, document, edit.set_field(case, "rest.x", case.rest.x + 3.0), "x")
+    result = document.result
+    assert [s.t for s in result.solutions] != old_solutions
+    _, y = _data(panel.curves["longitudinal"]["rest"])
+    np.testing.assert_allclose(y, (case.rest.x + 3.0) / FOOT)
+    sx, sy = panel.solution_markers["longitudinal"].getData()
+    np.testing.assert_allclose(sx, [abs(s.roll_number) for s in result.solutions])
+    np.testing.assert_allclose(sy, [s.rest_x / FOOT for s in result.solutions])
+    cx, _ = panel.candidate_markers["longitudinal"].getData()
+    np.testing.assert_allclose(cx, [abs(c.roll_number) for c in result.longitudinal_candidates])
+
+
+def test_si_units_show_metres(qtbot, panel, document):
+    _edit(qtbot, document, edit.set_field(document.case, "units", "si"), "units")
+    for name in ("longitudinal", "lateral"):
+        label = panel.plots[name].getPlotItem().getAxis("left").labelText
+        assert "(m)" in label
+        assert "(ft)" not in label
+    np.testing.assert_allclose(_data(panel.curves["longitudinal"]["vehicle_x"])[1],
+                               document.result.curves.vehicle_x)
+    assert "(deg/s)" in panel.plots["roll_rate"].getPlotItem().getAxis("left").labelText
+
+
+def test_hovering_reads_the_values_at_that_roll_number(qtbot, panel, document):
+    curves = document.result.curves
+    roll = np.abs(curves.roll_number)
+    widget = panel.plots["longitudinal"]
+    qtbot.mouseMove(widget.viewport(), _widget_pos(panel, "longitudinal", 2.0, 100.0))
+    text = panel.readout.text()
+    shown = float(text.split("roll ", 1)[1].split()[0])
+    assert shown == pytest.approx(2.0, abs=0.02)
+    i = int(np.argmin(np.abs(roll - shown)))
+    assert f"t {curves.t[i]:.3f} s" in text
+    assert f"vehicle {curves.vehicle_x[i] / FOOT:.1f} ft" in text
+    assert "POR, μ_max" in text
+
+
+def test_clicking_an_empty_place_puts_the_cursor_there(qtbot, panel, document, selection):
+    widget = panel.plots["roll_rate"]
+    pos = _widget_pos(panel, "roll_rate", 1.25, 0.0)
+    qtbot.mouseMove(widget.viewport(), pos)
+    qtbot.mouseClick(widget.viewport(), Qt.MouseButton.LeftButton, pos=pos)
+    assert selection.solution is None
+    assert panel.cursor_roll_number() == pytest.approx(1.25, abs=0.02)
+    assert panel.cursors["lateral"].value() == pytest.approx(panel.cursor_roll_number())
