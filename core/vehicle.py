@@ -12,7 +12,6 @@ from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import CubicHermiteSpline
 
 from .case import Case
 from .units import G
@@ -110,6 +109,21 @@ def template_path(case: Case) -> TemplatePath:
         alpha = np.arcsin(np.clip(dy / ds[1:], -1.0, 1.0))
         x = np.concatenate([[0.0], np.cumsum(ds[1:] * np.cos(alpha))])
     return TemplatePath(x=x, y=y, ds=ds, alpha=np.concatenate([alpha[:1], alpha]))
+
+
+def hermite_coefficients(t: FloatArray, value: FloatArray, slope: FloatArray) -> FloatArray:
+    """Cubic Hermite pieces through ``value`` with ``slope`` at the knots ``t``.
+
+    Returns (n − 1, 4) coefficients (c3, c2, c1, c0) of each piece in powers of
+    (t − t_i), the same as scipy's CubicHermiteSpline gives; written out here
+    because importing scipy.interpolate costs half a second at start-up.
+    """
+    h = np.diff(t)
+    dy = np.diff(value)
+    m0, m1 = slope[:-1], slope[1:]
+    c2 = (3.0 * dy / h - 2.0 * m0 - m1) / h
+    c3 = (m0 + m1 - 2.0 * dy / h) / (h * h)
+    return np.column_stack([c3, c2, m0, value[:-1]])
 
 
 class VehicleState(NamedTuple):
@@ -260,8 +274,8 @@ class VehicleMotion:
         vxk, vyk = self.velocity(tk)
         self._knots = tk
         # Per knot interval: x and y cubic coefficients (highest power first).
-        self._coef = np.hstack([CubicHermiteSpline(tk, xk, vxk).c.T,
-                                CubicHermiteSpline(tk, yk, vyk).c.T])
+        self._coef = np.hstack([hermite_coefficients(tk, xk, vxk),
+                                hermite_coefficients(tk, yk, vyk)])
 
     def _spline_position(self, k: NDArray[np.intp],
                          frac: FloatArray) -> tuple[FloatArray, FloatArray]:

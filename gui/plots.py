@@ -27,6 +27,7 @@ from core.tables import TEMPLATE_COLUMNS, format_number
 from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
+from .pgutil import settle
 from .selection import Selection
 
 FloatArray = NDArray[np.float64]
@@ -403,6 +404,7 @@ class PlotsPanel(QWidget):
         for line in self.cursors.values():
             line.setBounds((0.0, end))
         self._place_cursors()
+        settle(*self.plots.values(), self.yaw_rate_view)
 
     def _draw_solutions(self) -> None:
         result = self._result

@@ -9,6 +9,7 @@ wins and no stale work piles up.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 
@@ -17,7 +18,7 @@ from PySide6.QtCore import QObject, Signal
 from core import Case, CaseError, solve
 
 FRAME = 0.016
-"""A solve slower than this [s] sends the following ones to the worker thread."""
+"""Solves slower than this [s] on average send the following ones to the worker thread."""
 
 
 class Solver(QObject):
@@ -29,7 +30,7 @@ class Solver(QObject):
 
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
-        self._last_duration = 0.0
+        self._typical = 0.0
         self._busy = False
         self._waiting: Case | None = None
         self._lock = threading.Lock()
@@ -44,10 +45,10 @@ class Solver(QObject):
 
     def request(self, case: Case) -> None:
         """Solve ``case`` now, or as soon as the running solve ends."""
-        if not self.background and not self._busy and self._last_duration <= FRAME:
+        if not self.background and not self._busy and self._typical <= FRAME:
             start = time.perf_counter()
             outcome = _solve(case)
-            self._last_duration = time.perf_counter() - start
+            self._measure(time.perf_counter() - start)
             self._emit(case, outcome)
             return
         with self._lock:
@@ -61,12 +62,19 @@ class Solver(QObject):
         def work() -> None:
             start = time.perf_counter()
             outcome = _solve(case)
-            self._done.emit(case, outcome, time.perf_counter() - start)
+            with contextlib.suppress(RuntimeError):  # the window closed meanwhile
+                self._done.emit(case, outcome, time.perf_counter() - start)
 
         threading.Thread(target=work, name="otm-solve", daemon=True).start()
 
+    def _measure(self, duration: float) -> None:
+        # A moving average: one slow solve (a garbage collection, a busy
+        # machine) does not send the next ones off the GUI thread.
+        self._typical = duration if self._typical == 0.0 else \
+            0.7 * self._typical + 0.3 * duration
+
     def _on_done(self, case: Case, outcome: object, duration: float) -> None:
-        self._last_duration = duration
+        self._measure(duration)
         self._emit(case, outcome)
         with self._lock:
             waiting, self._waiting = self._waiting, None

@@ -90,6 +90,14 @@ def parse_value(text: str, quantity: Quantity, system: UnitSystem) -> float | No
     return shown_in.to_si(number, quantity)
 
 
+_READ_ONLY = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
+_EDITABLE = _READ_ONLY | Qt.ItemFlag.ItemIsEditable
+_PAINT_ROLES = frozenset(int(r) for r in (
+    Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.TextAlignmentRole,
+    Qt.ItemDataRole.BackgroundRole, Qt.ItemDataRole.ForegroundRole, Qt.ItemDataRole.FontRole))
+_OTHER_ROLES = frozenset(int(r) for r in (Qt.ItemDataRole.EditRole, Qt.ItemDataRole.ToolTipRole))
+
+
 class TemplateTableModel(QAbstractTableModel):
     """Table 1 over ``document``: templates as rows, the Σ row last.
 
@@ -106,6 +114,7 @@ class TemplateTableModel(QAbstractTableModel):
         self._columns = template_columns(self._case.path_input)
         self._system = self._system_of(self._case)
         self._problems: dict[tuple[int, str], list[str]] = {}
+        self._grid: dict[int, list[list[Any]]] | None = None
         self._collect_problems()
         document.case_changed.connect(self._on_case_changed)
         document.result_changed.connect(self._on_result_changed)
@@ -185,14 +194,92 @@ class TemplateTableModel(QAbstractTableModel):
     def flags(self, index: AnyIndex) -> Qt.ItemFlag:
         if not index.isValid():
             return Qt.ItemFlag.NoItemFlags
-        flags = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
-        if self.is_input(index):
-            flags |= Qt.ItemFlag.ItemIsEditable
-        return flags
+        if index.row() >= self.template_count:
+            return _READ_ONLY
+        return _EDITABLE if self.is_input_column(index.column()) else _READ_ONLY
 
     def data(self, index: AnyIndex, role: int = Qt.ItemDataRole.DisplayRole) -> Any:
+        # A repaint asks for every visible cell in several roles; the answers
+        # change only when the case, the result or the problems do, so the
+        # roles a repaint needs are computed for the whole table at once.
         if not index.isValid():
             return None
+        role = int(role)
+        if role in _PAINT_ROLES:
+            if self._grid is None:
+                self._grid = self._build_grid()
+            return self._grid[role][index.row()][index.column()]
+        if role in _OTHER_ROLES:
+            return self._data(index, role)
+        return None
+
+    def _build_grid(self) -> dict[int, list[list[Any]]]:
+        """Text, alignment, colours and font of every cell, in one pass.
+
+        The same answers as :meth:`_data` gives one cell at a time (the tests
+        compare the two), without a Python call per cell and role.
+        """
+        columns = self._columns
+        count = self.template_count
+        inputs = set(input_keys(self._case.path_input))
+        drafts = self.document.drafts
+        result = self.document.result
+        derived = result.templates if result is not None and \
+            len(result.templates) == count else None
+        faded = result is not None and (self.document.stale or result.case is not self._case)
+        palette = QGuiApplication.palette()
+        window = palette.color(QPalette.ColorRole.Window)
+        disabled = palette.color(QPalette.ColorGroup.Disabled, QPalette.ColorRole.Text)
+        right = Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter
+        italic = QFont(QGuiApplication.font())
+        italic.setItalic(True)
+        grid: dict[int, list[list[Any]]] = {role: [] for role in _PAINT_ROLES}
+        display, align, back, fore, font = (grid[int(r)] for r in (
+            Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.TextAlignmentRole,
+            Qt.ItemDataRole.BackgroundRole, Qt.ItemDataRole.ForegroundRole,
+            Qt.ItemDataRole.FontRole))
+        system = self._system
+        for row in range(count):
+            template = self._case.templates[row]
+            texts, backs, fores, fonts = [], [], [], []
+            for col in columns:
+                key = col.key
+                typed = key in inputs
+                bad = bool(self._problems.get((row, key)))
+                if key == "point":
+                    text = str(row)
+                elif typed:
+                    draft = drafts.get((row, key))
+                    if draft is not None:
+                        text = draft
+                    else:
+                        value = getattr(template, key)
+                        text = "" if value is None or not math.isfinite(value) else \
+                            format_number(system.from_si(value, col.quantity), col.decimals)
+                else:
+                    text = "—" if derived is None else \
+                        format_number(col.value(derived[row], system), col.decimals)
+                shade = faded and not typed and key != "point"
+                texts.append(text)
+                backs.append(PROBLEM_BACKGROUND if bad else None if typed else window)
+                fores.append(PROBLEM_TEXT if bad else disabled if shade else None)
+                fonts.append(italic if shade else None)
+            display.append(texts)
+            back.append(backs)
+            fore.append(fores)
+            font.append(fonts)
+        for role in _PAINT_ROLES:
+            if role != int(Qt.ItemDataRole.DisplayRole) and role != int(
+                    Qt.ItemDataRole.TextAlignmentRole):
+                grid[role].append([self._data(self.index(count, c), role)
+                                   for c in range(len(columns))])
+        display.append([self._data(self.index(count, c), Qt.ItemDataRole.DisplayRole)
+                        for c in range(len(columns))])
+        align.extend([[Qt.AlignmentFlag.AlignCenter if c.key == "point" else right
+                       for c in columns]] * (count + 1))
+        return grid
+
+    def _data(self, index: AnyIndex, role: int) -> Any:
         row, column = index.row(), index.column()
         col = self._columns[column]
         if role == Qt.ItemDataRole.DisplayRole:
@@ -417,6 +504,7 @@ class TemplateTableModel(QAbstractTableModel):
             return US
 
     def _on_case_changed(self, case: Case) -> None:
+        self._grid = None
         old = self._case
         reshape = (len(case.templates) != len(old.templates)
                    or case.path_input != old.path_input)
@@ -434,9 +522,11 @@ class TemplateTableModel(QAbstractTableModel):
         self._all_changed()
 
     def _on_result_changed(self, _result: object) -> None:
+        self._grid = None
         self._all_changed()
 
     def _on_problems_changed(self, _problems: Sequence[Problem]) -> None:
+        self._grid = None
         self._collect_problems()
         self._all_changed()
 

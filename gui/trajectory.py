@@ -29,6 +29,7 @@ from core.tables import SOLUTION_COLUMNS, columns
 from core.units import UnitSystem
 
 from .document import Document
+from .pgutil import settle
 from .selection import Selection
 from .solutions_table import display_units
 
@@ -236,6 +237,7 @@ class TrajectoryPanel(QWidget):
         self._draw_ejection()
         self._show_numbers()
         self._show_title()
+        settle(self.top, self.side)
 
     # What to show ------------------------------------------------------------
     def _selected_solution(self, result: Result) -> int | None:

@@ -30,18 +30,23 @@ app.processEvents()
 print("shown", flush=True)
 from core.edit import set_template_values
 from core.units import FOOT
+import pyqtgraph as pg
 doc = window.document
-times = []
+model = window.templates.model
+views = window.plots.findChildren(pg.GraphicsView) + window.trajectory.findChildren(pg.GraphicsView)
+plots, whole = [], []
 for i in range(60):
-    case = doc.case
-    ds = case.templates[5].ds + (0.1 if i % 2 == 0 else -0.1) * FOOT
+    ds = doc.case.templates[5].ds + (0.1 if i % 2 == 0 else -0.1) * FOOT
     start = time.perf_counter()
-    window.templates.model.setData(window.templates.model.index(5, 2), f"{{ds / FOOT:.4f}}")
-    app.processEvents()
+    model.setData(model.index(5, 2), f"{{ds / FOOT:.4f}}")  # solves and updates every view
+    for view in views:
+        view.repaint()  # paint each plot now, not when the event loop gets to it
+    plots.append(time.perf_counter() - start)
     window.repaint()
-    times.append(time.perf_counter() - start)
+    whole.append(time.perf_counter() - start)
+    app.processEvents()
     assert doc.result is not None and not doc.stale
-print("edit", statistics.median(times[5:]), flush=True)
+print("edit", statistics.median(plots[5:]), statistics.median(whole[5:]), len(views), flush=True)
 print("rss", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, flush=True)
 """
 
@@ -50,7 +55,8 @@ def main() -> None:
     env = dict(os.environ)
     env.setdefault("QT_QPA_PLATFORM", "offscreen")
     starts = []
-    edit = rss = 0.0
+    edit = whole = rss = 0.0
+    views = 0
     for _ in range(3):
         start = time.perf_counter()
         proc = subprocess.Popen([sys.executable, "-c", CHILD.format(root=str(ROOT))],
@@ -61,14 +67,15 @@ def main() -> None:
             if word == "shown":
                 starts.append(time.perf_counter() - start)
             elif word == "edit":
-                edit = float(rest[0])
+                edit, whole, views = float(rest[0]), float(rest[1]), int(rest[2])
             elif word == "rss":
                 rss = float(rest[0])
         if proc.wait() != 0:
             raise SystemExit("the application failed")
     print(f"cold start to window shown: median {statistics.median(starts):.2f} s "
           f"(runs: {', '.join(f'{s:.2f}' for s in starts)})")
-    print(f"cell edit to all plots redrawn: median {edit * 1e3:.1f} ms")
+    print(f"cell edit to all plots redrawn ({views} plot views): median {edit * 1e3:.1f} ms; "
+          f"to the whole window repainted: {whole * 1e3:.1f} ms")
     print(f"peak memory: {rss / 1024:.0f} MB")
 
 

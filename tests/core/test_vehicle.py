@@ -169,3 +169,15 @@ def test_state_matches_the_single_functions(motion):
     # 2-D input keeps its shape.
     grid = t.reshape(1, -1).repeat(2, axis=0)
     assert motion.state(grid).x.shape == (2, 97)
+
+
+def test_hermite_coefficients_match_scipy():
+    from scipy.interpolate import CubicHermiteSpline
+
+    from core.vehicle import hermite_coefficients
+
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.01, 0.3, 12))
+    y, m = rng.normal(size=12), rng.normal(size=12)
+    np.testing.assert_allclose(hermite_coefficients(t, y, m),
+                               CubicHermiteSpline(t, y, m).c.T, rtol=1e-10, atol=1e-12)

@@ -377,3 +377,22 @@ def test_copied_block_is_tab_separated_and_pastes_back_identically(editor, docum
     editor.paste_action.trigger()
     assert [tp.ds for tp in document.case.templates[7:10]] == pytest.approx(
         [tp.ds for tp in example_case.templates[1:4]], rel=1e-12)
+
+
+def test_painted_cells_match_the_cell_by_cell_answers(document, qtbot):
+    """The whole-table pass gives what each cell would say on its own, for a
+    case with a draft, a flagged cell and a stale result."""
+    from PySide6.QtCore import Qt
+
+    from core.edit import set_template_values
+    from gui.template_model import _PAINT_ROLES, TemplateTableModel
+
+    model = TemplateTableModel(document)
+    document.edit(set_template_values(document.case, [(4, "ds", -1.0)]), "bad ds")
+    document.set_draft(2, "y", "abc")
+    grid = model._build_grid()
+    for role in _PAINT_ROLES:
+        for r in range(model.rowCount()):
+            for c in range(model.columnCount()):
+                expected = model._data(model.index(r, c), Qt.ItemDataRole(role))
+                assert grid[role][r][c] == expected, (role, r, c)
