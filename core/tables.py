@@ -74,9 +74,9 @@ TEMPLATE_COLUMNS: tuple[Column, ...] = (
     Column("speed", "ṡ", "vehicle speed along the path", "road_speed", 1),
     Column("path_angle", "α", "path angle", "angle", 2),
     Column("roll", "θ", "roll angle, in rolls", "roll", 2, editable=True),
-    Column("roll_rate", "θ̇", "roll rate (backward difference, before κ)", "rate", 1),
+    Column("roll_rate", "dθ/dt", "roll rate θ̇ (backward difference, before κ)", "rate", 1),
     Column("yaw", "ψ", "yaw angle", "angle", 1, editable=True),
-    Column("yaw_rate", "ψ̇", "yaw rate (backward difference)", "rate", 1),
+    Column("yaw_rate", "dψ/dt", "yaw rate ψ̇ (backward difference)", "rate", 1),
     Column("path_x", "x model", "the model's CG position along e_F1 at t", "length", 1),
     Column("path_y", "y model", "the model's CG position along e_F2 at t", "length", 1),
 )

@@ -29,6 +29,8 @@ from PySide6.QtWidgets import (
 from core import Case, CaseError, Result, read_case, save_case
 from core.casefile import read_example
 from core.edit import new_case
+from core.tables import format_number
+from core.units import Quantity, unit_system
 from resources import resource
 
 from .document import Document
@@ -124,7 +126,7 @@ class MainWindow(QMainWindow):
         width = min(1800, max(1280, int(screen.width() * 0.9))) if screen else 1360
         height = min(1100, max(700, int(screen.height() * 0.9))) if screen else 740
         self.resize(width, height)
-        left = int(width * 0.42)
+        left = max(575, int(width * 0.42))  # the ten Table 1 columns fit
         self.resizeDocks([self.templates_dock], [left], Qt.Orientation.Horizontal)
         self.resizeDocks([self.solutions_dock], [int(height * 0.34)], Qt.Orientation.Vertical)
         self.resizeDocks([self.solutions_dock, self.trajectory_dock],
@@ -216,12 +218,19 @@ class MainWindow(QMainWindow):
         if result is None:
             self.status.setText("")
             return
-        n = len(result.solutions)
-        words = "no solution" if n == 0 else "1 solution" if n == 1 else f"{n} solutions"
+        v, units = result.vehicle, unit_system(result.case.units)
+        length = units.label("length")
+
+        def show(value: float, quantity: Quantity, decimals: int = 1) -> str:
+            return format_number(units.from_si(value, quantity), decimals)
+
         self.status.setText(
-            f"{words} · longitudinal: {len(result.longitudinal_candidates)} candidates in "
-            f"{len(result.longitudinal_bands)} bands · lateral: "
-            f"{len(result.lateral_candidates)} candidates in {len(result.lateral_bands)} bands")
+            f"Trip speed {show(v.trip_speed, 'road_speed')} {units.label('road_speed')} · "
+            f"roll time {v.roll_time:.2f} s over {show(v.roll_distance, 'length')} {length} · "
+            f"κ = {v.roll_rate_scale:.4f} · the model's path ends at "
+            f"({show(v.path_end_x, 'length')}, {show(v.path_end_y, 'length')}) {length}, "
+            f"the last template is at ({show(v.rest_x, 'length')}, "
+            f"{show(v.rest_y, 'length')}) {length}")
 
     # Files ---------------------------------------------------------------------
     def _confirm_discard(self) -> bool:

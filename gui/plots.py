@@ -99,8 +99,8 @@ def _traces(axis: str) -> tuple[Trace, ...]:
 
 
 ROLL_RATE_TRACE = Trace("roll_rate", "roll rate, interpolated × κ", "rate", _pen(BLUE))
-YAW_TRACE = Trace("yaw", "yaw, interpolated", "angle", _pen(INK))
-YAW_RATE_TRACE = Trace("yaw_rate", "yaw rate, interpolated", "rate",
+YAW_TRACE = Trace("yaw", "yaw", "angle", _pen(INK))
+YAW_RATE_TRACE = Trace("yaw_rate", "yaw rate", "rate",
                        _pen(VERMILLION, dashes=[5.0, 3.0]))
 LINE_TRACES: dict[str, tuple[Trace, ...]] = {
     "roll_rate": (ROLL_RATE_TRACE,),
@@ -280,15 +280,16 @@ class PlotsPanel(QWidget):
 
     def _build_yaw(self) -> None:
         item = self.plots["yaw"].getPlotItem()
-        self._markers("yaw", "templates", "yaw, templates", GREY, "s")
+        self._markers("yaw", "templates", "yaw at templates", GREY, "s")
         self._line("yaw", YAW_TRACE)
         # Yaw rate on the right axis: a second view sharing the x axis.
         self.yaw_rate_view = pg.ViewBox()
         item.showAxis("right")
         item.scene().addItem(self.yaw_rate_view)
         item.getAxis("right").linkToView(self.yaw_rate_view)
+        item.getAxis("right").setWidth(64)  # room for the ticks and the rotated label
         self.yaw_rate_view.setXLink(item)
-        self._markers("yaw", "templates_rate", "yaw rate, templates", ORANGE, "t",
+        self._markers("yaw", "templates_rate", "rate at templates", ORANGE, "t",
                       view=self.yaw_rate_view)
         self._line("yaw", YAW_RATE_TRACE, view=self.yaw_rate_view)
         item.vb.sigResized.connect(self._on_yaw_resized)
@@ -432,8 +433,8 @@ class PlotsPanel(QWidget):
         bottom = f"roll number (rolls, {_roll_direction_text(direction)})"
         length = system.label("length")
         labels = {
-            "roll_rate": f"roll rate {_COLUMNS['roll_rate'].header(system)}",
-            "yaw": f"yaw {_COLUMNS['yaw'].header(system)}",
+            "roll_rate": f"roll rate ({_COLUMNS['roll_rate'].unit(system)})",
+            "yaw": f"yaw ({_COLUMNS['yaw'].unit(system)})",
             "longitudinal": f"x, along the road ({length})",
             "lateral": f"y, to the left ({length})",
         }
@@ -450,7 +451,7 @@ class PlotsPanel(QWidget):
             title = TITLES[name] + ("  (stale)" if stale else "")
             item.setTitle(title, color=colour, size="10pt")
         self.plots["yaw"].getPlotItem().setLabel(
-            "right", f"yaw rate {_COLUMNS['yaw_rate'].header(system)}", color=VERMILLION)
+            "right", f"yaw rate ({_COLUMNS['yaw_rate'].unit(system)})", color=VERMILLION)
 
     def _place_cursors(self) -> None:
         t = self.selection.time

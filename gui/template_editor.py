@@ -430,6 +430,9 @@ class TemplateEditor(QWidget):
         self.problems_list.setToolTip("Click a problem to go to its cell")
         self.problems_list.setSizePolicy(QSizePolicy.Policy.Preferred,
                                          QSizePolicy.Policy.Fixed)
+        self.problems_list.setWordWrap(True)
+        self.problems_list.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.problems_list.setResizeMode(QListWidget.ResizeMode.Adjust)
         self.problems_list.itemClicked.connect(self._on_problem_clicked)
         self.problems_list.itemActivated.connect(self._on_problem_clicked)
 
@@ -557,10 +560,14 @@ class TemplateEditor(QWidget):
             item.setForeground(PROBLEM_TEXT)
             self.problems_list.addItem(item)
         self.problems_list.setVisible(bool(problems))
-        if problems:  # as tall as its lines, up to five; it scrolls past that
-            line = max(self.problems_list.sizeHintForRow(0), self.fontMetrics().height())
+        if problems:  # as tall as its first five entries (wrapped); it scrolls past that
+            line = self.fontMetrics().height()
+            width = max(self.problems_list.viewport().width(), 200)
+            lines = sum(max(1, -(-self.fontMetrics().horizontalAdvance(
+                self.problems_list.item(i).text()) // (width - 8)))
+                for i in range(min(len(problems), 5)))
             frame = 2 * self.problems_list.frameWidth()
-            self.problems_list.setFixedHeight(min(len(problems), 5) * line + frame + 2)
+            self.problems_list.setFixedHeight(min(lines, 7) * (line + 2) + frame + 4)
         self._update_status()
 
     def _update_status(self) -> None:

@@ -183,8 +183,9 @@ class TemplateTableModel(QAbstractTableModel):
         if not 0 <= section < len(self._columns):
             return None
         col = self._columns[section]
-        if role == Qt.ItemDataRole.DisplayRole:
-            return col.header(self._system)
+        if role == Qt.ItemDataRole.DisplayRole:  # symbol above unit keeps columns narrow
+            unit = col.unit(self._system)
+            return f"{col.symbol}\n({unit})" if unit else col.symbol
         if role == Qt.ItemDataRole.ToolTipRole:
             kind = "typed" if self.is_input_column(section) else "computed (read-only)"
             unit = col.unit(self._system)

@@ -82,9 +82,10 @@ TABLE1_INPUTS = "\n".join(
 
 def test_table1_headers_display_and_read_only_derived_columns(editor):
     model = editor.model
-    headers = [model.headerData(c, HORIZONTAL) for c in range(model.columnCount())]
+    headers = [model.headerData(c, HORIZONTAL).replace("\n", " ")
+               for c in range(model.columnCount())]
     assert headers == ["#", "Δt (s)", "Δs (ft)", "y (ft)", "ṡ (mph)", "α (deg)",
-                       "θ (roll #)", "θ̇ (deg/s)", "ψ (deg)", "ψ̇ (deg/s)"]
+                       "θ (roll #)", "dθ/dt (deg/s)", "ψ (deg)", "dψ/dt (deg/s)"]
     assert "arc length" in model.headerData(col(editor, "ds"), HORIZONTAL,
                                             Qt.ItemDataRole.ToolTipRole)
     # Table 1, row 1 as `otm solve --example` prints it.
@@ -327,12 +328,12 @@ def test_insert_delete_and_move_rows(qtbot, editor, document, example_case):
 def test_unit_switch_shows_table1_in_si_and_back_without_drift(editor, document):
     model = editor.model
     document.edit(set_field(document.case, "units", "si"), "SI")
-    assert model.headerData(col(editor, "ds"), HORIZONTAL) == "Δs (m)"
-    assert model.headerData(col(editor, "speed"), HORIZONTAL) == "ṡ (km/h)"
+    assert model.headerData(col(editor, "ds"), HORIZONTAL).replace("\n", " ") == "Δs (m)"
+    assert model.headerData(col(editor, "speed"), HORIZONTAL).replace("\n", " ") == "ṡ (km/h)"
     assert text(editor, 1, "ds") == "9.2"
     assert model.data(model.index(1, col(editor, "ds")), Qt.ItemDataRole.EditRole) == "9.17448"
     document.edit(set_field(document.case, "units", "us"), "US")
-    assert model.headerData(col(editor, "ds"), HORIZONTAL) == "Δs (ft)"
+    assert model.headerData(col(editor, "ds"), HORIZONTAL).replace("\n", " ") == "Δs (ft)"
     assert text(editor, 1, "ds") == "30.1"
     assert model.data(model.index(1, col(editor, "ds")), Qt.ItemDataRole.EditRole) == "30.1"
 
@@ -344,7 +345,7 @@ def test_xy_entry_switch_keeps_the_positions(qtbot, editor, document):
     settle(qtbot, document)
     assert document.case.path_input == "xy"
     model = editor.model
-    assert [model.headerData(c, HORIZONTAL) for c in range(4)] == \
+    assert [model.headerData(c, HORIZONTAL).replace("\n", " ") for c in range(4)] == \
         ["#", "Δt (s)", "x (ft)", "y (ft)"]
     assert model.is_input_column(col(editor, "x"))
     assert not model.is_input_column(col(editor, "ds"))
