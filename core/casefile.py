@@ -327,13 +327,17 @@ def _holds_nonfinite(value: object) -> bool:
 
 
 def read_case(path: str | os.PathLike[str]) -> tuple[Case, list[str]]:
-    """Read a ``.otm`` file: the case and the warnings about it.
+    """Read a ``.otm`` file (or an ``.xlsx`` workbook): the case and the warnings about it.
 
     Raises CaseError naming the file for a missing, unreadable, oversized or
     malformed file and for every problem in its content.
     """
     source = str(path)
     p = Path(path)
+    if p.suffix.lower() == ".xlsx":
+        from .workbook import read_workbook
+
+        return read_workbook(path)
     try:
         size = p.stat().st_size
         if size > MAX_FILE_BYTES:
@@ -355,7 +359,8 @@ def read_case(path: str | os.PathLike[str]) -> tuple[Case, list[str]]:
 
 
 def load_case(path: str | os.PathLike[str]) -> Case:
-    """Read a case file; each warning is issued as a :class:`CaseWarning`."""
+    """Read a case file (``.otm``, or ``.xlsx`` by its suffix); each warning is
+    issued as a :class:`CaseWarning`."""
     case, notes = read_case(path)
     for note in notes:
         warnings.warn(f"{path}: {note}", CaseWarning, stacklevel=2)
@@ -489,11 +494,16 @@ def _umask() -> int:
 
 
 def save_case(case: Case, path: str | os.PathLike[str]) -> None:
-    """Write ``case`` to ``path`` atomically, as ``.otm`` JSON."""
-    suffix = Path(path).suffix.lower()
-    if suffix == ".xlsx":
-        raise CaseError([Problem("file", "Excel workbooks cannot be written yet; "
-                                 "save as .otm")], str(path))
+    """Write ``case`` to ``path`` atomically: ``.otm`` JSON, or a workbook for ``.xlsx``.
+
+    A workbook holds the solved tables too (:func:`core.workbook.save_workbook`);
+    a case that cannot be solved is still saved, its derived sheets empty.
+    """
+    if Path(path).suffix.lower() == ".xlsx":
+        from .workbook import save_workbook
+
+        save_workbook(case, path)
+        return
     text = format_case(case)
     write_atomic(path, lambda handle: handle.write(text))
 
@@ -503,3 +513,14 @@ def read_example() -> tuple[Case, list[str]]:
     from resources import EXAMPLE, resource
 
     return parse_case(resource(EXAMPLE).read_text(encoding="utf-8"), "example")
+
+
+def case_digest(case: Case) -> str:
+    """SHA-256 (hex) of the case's inputs, as its ``.otm`` text holds them.
+
+    Two reports with the same digest come from the same inputs, whatever
+    file or program state they were made from.
+    """
+    import hashlib
+
+    return hashlib.sha256(format_case(case).encode("utf-8")).hexdigest()

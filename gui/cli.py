@@ -14,11 +14,11 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from core import Case, CaseError, read_case, solve
+from core import Case, CaseError, read_case, save_case, solve
 from core.casefile import read_example
 
 EXIT_USER_ERROR = 2
-COMMANDS = ("solve",)
+COMMANDS = ("solve", "convert", "report")
 
 
 class UsageError(Exception):
@@ -34,9 +34,7 @@ def load(path: str | None, example: bool) -> Case:
         source = "example"
     else:
         assert path is not None
-        if Path(path).suffix.lower() == ".xlsx":
-            raise UsageError(f"{path}: Excel workbooks cannot be read yet; use a .otm case file")
-        case, notes = read_case(path)
+        case, notes = read_any(path)
         source = path
     for note in notes:
         print(f"otm: warning: {source}: {note}", file=sys.stderr)
@@ -53,6 +51,15 @@ def describe_error(exc: CaseError) -> str:
     return "\n".join(lines)
 
 
+def read_any(path: str) -> tuple[Case, list[str]]:
+    """A case from a ``.otm`` file or an Excel workbook (by its suffix)."""
+    if Path(path).suffix.lower() == ".xlsx":
+        from core.workbook import read_workbook
+
+        return read_workbook(path)
+    return read_case(path)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="otm", description="Occupant Trajectory Model. With no command, opens the "
@@ -65,7 +72,52 @@ def _parser() -> argparse.ArgumentParser:
     solve_p.add_argument("--example", action="store_true", help="use the bundled paper case")
     solve_p.add_argument("--json", action="store_true",
                          help="print one JSON object, SI units in the key names")
+    convert_p = sub.add_parser("convert", help="convert between .otm and .xlsx",
+                               description="Convert a case between a .otm file and an Excel "
+                               "workbook; the output's suffix says which.")
+    convert_p.add_argument("case", nargs="?", metavar="CASE", help="a .otm or .xlsx case")
+    convert_p.add_argument("--example", action="store_true", help="use the bundled paper case")
+    convert_p.add_argument("-o", "--output", required=True, metavar="OUT",
+                           help="the file to write (.otm or .xlsx)")
+    report_p = sub.add_parser("report", help="write the printed report as PDF",
+                              description="Write the report of a case as a PDF, without a "
+                              "window.")
+    report_p.add_argument("case", nargs="?", metavar="CASE", help="a .otm or .xlsx case")
+    report_p.add_argument("--example", action="store_true", help="use the bundled paper case")
+    report_p.add_argument("-o", "--output", required=True, metavar="OUT.pdf",
+                          help="the PDF to write")
+    report_p.add_argument("--paper", choices=("letter", "a4"), default="letter",
+                          help="page size (default: letter)")
     return parser
+
+
+def run_convert(args: argparse.Namespace) -> int:
+    """``otm convert``: .otm <-> .xlsx by the output's suffix."""
+    case = load(args.case, args.example)
+    out = Path(args.output)
+    suffix = out.suffix.lower()
+    if suffix == ".xlsx":
+        from core.workbook import write_workbook
+
+        write_workbook(case, solve(case), out)
+    elif suffix == ".otm":
+        save_case(case, out)
+    else:
+        raise UsageError(f"{out}: the output must end in .otm or .xlsx")
+    return 0
+
+
+def run_report(args: argparse.Namespace) -> int:
+    """``otm report``: the printed report as PDF (Qt, but no window)."""
+    case = load(args.case, args.example)
+    out = Path(args.output)
+    if out.suffix.lower() != ".pdf":
+        raise UsageError(f"{out}: the report is a PDF; name it .pdf")
+    solve(case)  # a case that cannot be solved is a user error before any Qt starts
+    from gui.report import write_pdf
+
+    write_pdf(case, out, paper=args.paper)
+    return 0
 
 
 def run_solve(args: argparse.Namespace) -> int:
@@ -105,6 +157,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "solve":
             return run_solve(args)
+        if args.command == "convert":
+            return run_convert(args)
+        if args.command == "report":
+            return run_report(args)
         parser.print_help()
         return EXIT_USER_ERROR
     except CaseError as exc:
@@ -112,6 +168,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USER_ERROR
     except UsageError as exc:
         print(f"otm: {exc}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except OSError as exc:
+        print(f"otm: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_USER_ERROR
     except BrokenPipeError:
         return 0

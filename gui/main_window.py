@@ -8,11 +8,19 @@ remembered between sessions (QSettings).
 
 from __future__ import annotations
 
+import dataclasses
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
-from PySide6.QtCore import QByteArray, QSettings, Qt, QTimer
-from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
+from PySide6.QtCore import QByteArray, QMimeData, QSettings, Qt, QTimer
+from PySide6.QtGui import (
+    QAction,
+    QActionGroup,
+    QCloseEvent,
+    QDragEnterEvent,
+    QDropEvent,
+    QKeySequence,
+)
 from PySide6.QtWidgets import (
     QDialog,
     QDialogButtonBox,
@@ -20,6 +28,7 @@ from PySide6.QtWidgets import (
     QFileDialog,
     QLabel,
     QMainWindow,
+    QMenu,
     QMessageBox,
     QTextBrowser,
     QVBoxLayout,
@@ -28,11 +37,12 @@ from PySide6.QtWidgets import (
 
 from core import Case, CaseError, Result, read_case, save_case
 from core.casefile import read_example
-from core.edit import new_case
+from core.edit import new_case, with_path_input
 from core.tables import format_number
 from core.units import Quantity, unit_system
 from resources import resource
 
+from .autosave import Autosaver, default_folder
 from .document import Document
 from .parameters import ParametersPanel
 from .plots import PlotsPanel
@@ -42,6 +52,10 @@ from .template_editor import TemplateEditor
 from .trajectory import TrajectoryPanel
 
 CASE_FILTER = "OTM cases (*.otm);;All files (*)"
+OPEN_FILTER = "Cases and workbooks (*.otm *.xlsx);;OTM cases (*.otm);;Excel workbooks (*.xlsx)"
+EXCEL_FILTER = "Excel workbooks (*.xlsx)"
+OPENABLE = (".otm", ".xlsx")
+RECENT_MAX = 8
 PAPER = ("C. B. Hovey, M. L. Kaplan, R. L. Piziali: Occupant Trajectory Model using "
          "Case-Specific Accident Reconstruction Data for Vehicle Position, Roll, and Yaw")
 
@@ -57,10 +71,12 @@ def app_version() -> str:
 class MainWindow(QMainWindow):
     """One window, one document."""
 
-    def __init__(self, case: Case | None = None, path: Path | None = None) -> None:
+    def __init__(self, case: Case | None = None, path: Path | None = None,
+                 autosave_folder: Path | None = None) -> None:
         super().__init__()
         self.setObjectName("MainWindow")
         self.last_error: QMessageBox | None = None
+        self.last_info: QMessageBox | None = None
         self.document = Document(case if case is not None else read_example()[0], path, self)
         self.selection = Selection(self)
 
@@ -98,6 +114,10 @@ class MainWindow(QMainWindow):
         self._on_problems_changed(self.document.problems)
         if self.document.result is not None:
             self._on_result_changed(self.document.result)
+        self.autosave_folder = autosave_folder or default_folder()
+        self.autosaver = Autosaver(self.document, self.autosave_folder, parent=self)
+        self.setAcceptDrops(True)
+        self.set_paper(self.paper())
         self._restore_layout()
 
     # Layout ------------------------------------------------------------------
@@ -159,11 +179,33 @@ class MainWindow(QMainWindow):
         self.save_action = self._action("&Save", self.save, QKeySequence.StandardKey.Save)
         self.save_as_action = self._action("Save &As…", self.save_as,
                                            QKeySequence.StandardKey.SaveAs)
+        self.import_action = self._action("&Import Excel…", self.import_excel,
+                                          tip="A case, or templates laid out like Table 1")
+        self.export_action = self._action("&Export Excel…", self.export_excel,
+                                          tip="Case, templates, solutions and POR curves")
+        self.preview_action = self._action("Print Pre&view…", self.print_preview)
+        self.print_action = self._action("&Print…", self.print_report,
+                                         QKeySequence.StandardKey.Print)
+        self.pdf_action = self._action("Export P&DF…", self.export_pdf)
+        self.paper_menu = QMenu("Report &Paper", self)
+        self.paper_actions = QActionGroup(self)
+        for key, label in (("letter", "US &Letter"), ("a4", "&A4")):
+            action = self.paper_menu.addAction(label)
+            action.setCheckable(True)
+            action.setData(key)
+            self.paper_actions.addAction(action)
+            action.triggered.connect(lambda _=False, k=key: self.set_paper(k))
         self.quit_action = self._action("&Quit", self.close, QKeySequence.StandardKey.Quit)
-        for a in (self.new_action, self.open_action, self.example_action, None,
-                  self.save_action, self.save_as_action, None, self.quit_action):
+        self.recent_menu = QMenu("Open &Recent", self)
+        self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
+        for a in (self.new_action, self.open_action, self.recent_menu, self.example_action, None,
+                  self.save_action, self.save_as_action, None, self.import_action,
+                  self.export_action, None, self.preview_action, self.print_action,
+                  self.pdf_action, self.paper_menu, None, self.quit_action):
             if a is None:
                 file.addSeparator()
+            elif isinstance(a, QMenu):
+                file.addMenu(a)
             else:
                 file.addAction(a)
 
@@ -263,22 +305,227 @@ class MainWindow(QMainWindow):
         if not self._confirm_discard():
             return
         start = str(self.document.path.parent) if self.document.path else ""
-        name, _ = QFileDialog.getOpenFileName(self, "Open case", start, CASE_FILTER)
+        name, _ = QFileDialog.getOpenFileName(self, "Open case", start, OPEN_FILTER)
         if name:
             self.open_path(Path(name))
 
     def open_path(self, path: Path) -> bool:
-        """Read ``path`` and show it; on failure say why and keep the current case."""
+        """Read ``path`` (.otm or .xlsx) and show it; on failure say why and keep the case.
+
+        A workbook opens as a new, unsaved case (Save writes a .otm).
+        """
         try:
-            case, notes = read_case(path)
+            if path.suffix.lower() == ".xlsx":
+                from core.workbook import read_workbook
+
+                case, notes = read_workbook(path)
+            else:
+                case, notes = read_case(path)
         except CaseError as exc:
             self._error(f"“{path.name}” cannot be opened", exc)
             return False
-        self.load(case, path)
+        except OSError as exc:
+            self._error(f"“{path.name}” cannot be opened", exc)
+            return False
+        self.load(case, path if path.suffix.lower() == ".otm" else None)
+        self.add_recent(path)
         if notes:
-            QMessageBox.information(self, "Opened with warnings",
-                                    "\n".join(f"• {n}" for n in notes))
+            self._inform("Opened with notes", notes)
         return True
+
+    def _inform(self, title: str, notes: list[str]) -> None:
+        box = QMessageBox(QMessageBox.Icon.Information, title,
+                          "\n".join(f"• {n}" for n in notes), parent=self)
+        box.open()
+        self.last_info = box
+
+    # Recent files ----------------------------------------------------------------
+    def recent_files(self) -> list[Path]:
+        """The files opened or saved last, newest first."""
+        value = QSettings().value("recent/files", [])
+        names = [value] if isinstance(value, str) else value if isinstance(value, list) else []
+        return [Path(n) for n in names if isinstance(n, str)]
+
+    def add_recent(self, path: Path) -> None:
+        """Put ``path`` first in the recent files."""
+        name = str(path.resolve())
+        names = [name] + [str(p) for p in self.recent_files() if str(p) != name]
+        QSettings().setValue("recent/files", names[:RECENT_MAX])
+
+    def _fill_recent_menu(self) -> None:
+        self.recent_menu.clear()
+        files = self.recent_files()
+        if not files:
+            self.recent_menu.addAction("(none)").setEnabled(False)
+            return
+        for i, path in enumerate(files):
+            action = self.recent_menu.addAction(f"&{i + 1} {path.name}")
+            action.setToolTip(str(path))
+            action.setStatusTip(str(path))
+            action.triggered.connect(lambda _=False, p=path: self._open_recent(p))
+
+    def _open_recent(self, path: Path) -> None:
+        if self._confirm_discard():
+            self.open_path(path)
+
+    # Excel -----------------------------------------------------------------------
+    def import_excel(self) -> None:
+        start = str(self.document.path.parent) if self.document.path else ""
+        name, _ = QFileDialog.getOpenFileName(self, "Import Excel", start, EXCEL_FILTER)
+        if name:
+            self.import_path(Path(name))
+
+    def import_path(self, path: Path) -> bool:
+        """Import a workbook: OTM's own opens as a case; a sheet laid out like
+        Table 1 fills the current case's templates (one undoable step)."""
+        from core.workbook import read_templates, read_workbook
+
+        try:
+            case, notes = read_workbook(path)
+        except CaseError as whole:
+            try:
+                templates, path_input, notes = read_templates(path,
+                                                              units=self.document.case.units)
+            except CaseError as sheet:
+                # A workbook of OTM's own names its bad cells in ``whole``; any
+                # other sheet in ``sheet``.
+                own = any(p.where.startswith("Case!") for p in whole.problems)
+                self._error(f"“{path.name}” cannot be imported", whole if own else sheet)
+                return False
+            current = self.document.case
+            after = dataclasses.replace(with_path_input(current, path_input),
+                                        templates=tuple(templates))
+            self.document.edit(after, f"Import templates from {path.name}")
+            self._inform("Templates imported", [
+                f"{len(templates)} templates from {path.name}", *notes,
+                "The vehicle, occupant, slide and point of rest of the case were kept."])
+            return True
+        if not self._confirm_discard():
+            return False
+        self.load(case, None)
+        self.add_recent(path)
+        if notes:
+            self._inform("Imported with notes", notes)
+        return True
+
+    def export_excel(self) -> None:
+        if not self._can_report("export"):
+            return
+        start = (self.document.path.with_suffix(".xlsx") if self.document.path
+                 else Path.home() / "case.xlsx")
+        name, _ = QFileDialog.getSaveFileName(self, "Export Excel", str(start), EXCEL_FILTER)
+        if name:
+            self.export_path(Path(name).with_suffix(".xlsx"))
+
+    def export_path(self, path: Path) -> bool:
+        """Write the case and its results as a workbook (atomically)."""
+        from core.workbook import write_workbook
+
+        result = self.document.result
+        assert result is not None
+        try:
+            write_workbook(self.document.case, result, path)
+        except (OSError, CaseError, ValueError) as exc:
+            self._error(f"“{path.name}” could not be written; the old file is unchanged", exc)
+            return False
+        self.statusBar().showMessage(f"Exported {path}", 4000)
+        return True
+
+    def _can_report(self, what: str) -> bool:
+        """A workbook or report needs a solved, current case."""
+        if self.document.result is not None and not self.document.stale:
+            return True
+        box = QMessageBox(QMessageBox.Icon.Warning, "OTM",
+                          f"The case has problems; fix them before you {what}.",
+                          parent=self)
+        box.setInformativeText("\n".join(str(p) for p in self.document.problems[:8]))
+        box.open()
+        self.last_error = box
+        return False
+
+    # Report ----------------------------------------------------------------------
+    def print_preview(self) -> None:
+        if not self._can_report("print"):
+            return
+        from .report import preview_dialog
+
+        dialog = preview_dialog(self.document.case, self, paper=self.paper(),
+                                result=self.document.result)
+        dialog.open()
+        self._preview = dialog
+
+    def print_report(self) -> None:
+        if not self._can_report("print"):
+            return
+        from PySide6.QtPrintSupport import QPrintDialog
+
+        from .report import Report, make_printer, print_report
+
+        printer = make_printer(self.paper())
+        dialog = QPrintDialog(printer, self)
+        if dialog.exec() == QDialog.DialogCode.Accepted:
+            print_report(Report(self.document.case, result=self.document.result), printer)
+
+    def export_pdf(self) -> None:
+        if not self._can_report("export a report"):
+            return
+        start = (self.document.path.with_suffix(".pdf") if self.document.path
+                 else Path.home() / "report.pdf")
+        name, _ = QFileDialog.getSaveFileName(self, "Export PDF", str(start),
+                                              "PDF documents (*.pdf)")
+        if name:
+            self.export_pdf_to(Path(name).with_suffix(".pdf"))
+
+    def export_pdf_to(self, path: Path, paper: str | None = None) -> bool:
+        """Write the report as a PDF on the chosen paper (Letter or A4)."""
+        from .report import write_pdf
+
+        try:
+            write_pdf(self.document.case, path, paper=paper or self.paper(),
+                      result=self.document.result)
+        except (OSError, ValueError) as exc:
+            self._error(f"“{path.name}” could not be written", exc)
+            return False
+        self.statusBar().showMessage(f"Wrote {path}", 4000)
+        return True
+
+    def paper(self) -> str:
+        """The report's paper, "letter" or "a4": the user's choice, else the locale's."""
+        from .report import PAPERS, default_paper
+
+        chosen = QSettings().value("report/paper", default_paper())
+        return chosen if isinstance(chosen, str) and chosen in PAPERS else default_paper()
+
+    def set_paper(self, paper: str) -> None:
+        """Remember the report's paper ("letter" or "a4")."""
+        QSettings().setValue("report/paper", paper)
+        for action in self.paper_actions.actions():
+            action.setChecked(action.data() == paper)
+
+    # Drag and drop -------------------------------------------------------------
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:  # noqa: N802 (Qt's name)
+        if self._dropped_path(event.mimeData()) is not None:
+            event.acceptProposedAction()
+        else:
+            event.ignore()
+
+    def dropEvent(self, event: QDropEvent) -> None:  # noqa: N802 (Qt's name)
+        path = self._dropped_path(event.mimeData())
+        if path is None:
+            event.ignore()
+            return
+        event.acceptProposedAction()
+        if self._confirm_discard():
+            self.open_path(path)
+
+    @staticmethod
+    def _dropped_path(mime: QMimeData) -> Path | None:
+        for url in mime.urls():
+            if url.isLocalFile():
+                path = Path(url.toLocalFile())
+                if path.suffix.lower() in OPENABLE:
+                    return path
+        return None
 
     def save(self) -> bool:
         """Save to the current file (asks for one if there is none)."""
@@ -303,6 +550,8 @@ class MainWindow(QMainWindow):
             self._error(f"“{path.name}” could not be saved; the old file is unchanged", exc)
             return False
         self.document.set_path(path)
+        self.autosaver.discard()
+        self.add_recent(path)
         self.statusBar().showMessage(f"Saved {path}", 4000)
         return True
 
@@ -342,10 +591,38 @@ class MainWindow(QMainWindow):
             event.ignore()
             return
         self._save_layout()
+        self.autosaver.discard()
         event.accept()
+
+    # Recovery ------------------------------------------------------------------
+    def offer_recovery(self) -> bool:
+        """If a previous session left an autosave, offer to recover it."""
+        recovery = Autosaver.pending(self.autosave_folder)
+        if recovery is None:
+            return False
+        answer = QMessageBox.question(
+            self, "Recover unsaved work?",
+            f"OTM did not close normally last time. Recover the {recovery.describe()}?",
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+            QMessageBox.StandardButton.Yes)
+        loaded = Autosaver.load(recovery) if answer == QMessageBox.StandardButton.Yes else None
+        if loaded is None:
+            self.autosaver.discard()
+            return False
+        case, _ = loaded
+        assert isinstance(case, Case)
+        self.load(case, recovery.source)
+        self.document.undo_stack.resetClean()  # recovered work is not saved yet
+        self._update_title()
+        return True
 
 
 def show_soon(window: MainWindow, path: Path | None) -> None:
-    """Open ``path`` once the event loop runs, so errors show over the window."""
-    if path is not None:
-        QTimer.singleShot(0, lambda: window.open_path(path))
+    """Once the event loop runs (so that messages show over the window): offer
+    to recover an autosave, then open ``path``."""
+    def start() -> None:
+        recovered = window.offer_recovery()
+        if path is not None and (not recovered or window._confirm_discard()):
+            window.open_path(path)
+
+    QTimer.singleShot(0, start)

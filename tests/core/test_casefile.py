@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import core.casefile
-from core import Case, CaseError, CaseWarning, load_case, read_case, save_case, validate
+from core import Case, CaseWarning, load_case, read_case, save_case, validate
 from core.case import Occupant, Rest, Slide, Template, Vehicle
 from core.casefile import case_to_dict, format_case, parse_case, read_example, write_atomic
 from core.units import FOOT
@@ -518,9 +518,7 @@ def test_binary_write_atomic(tmp_path: Path) -> None:
     assert path.read_bytes() == b"\x00\xffdata"
 
 
-def test_saving_as_xlsx_is_a_case_error(tmp_path: Path, case: Case) -> None:
-    with pytest.raises(CaseError) as info:
-        save_case(case, tmp_path / "case.xlsx")
-    assert info.value.problems[0].where == "file"
-    assert ".otm" in str(info.value)
-    assert list(tmp_path.iterdir()) == []
+def test_saving_as_xlsx_writes_a_workbook_that_reads_back(tmp_path: Path, case: Case) -> None:
+    save_case(case, tmp_path / "case.xlsx")
+    assert [p.name for p in tmp_path.iterdir()] == ["case.xlsx"]
+    assert read_case(tmp_path / "case.xlsx")[0] == case

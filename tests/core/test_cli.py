@@ -328,15 +328,10 @@ def test_neither_or_both_case_and_example(args: list[str],
 
 
 def test_unknown_word_is_neither_command_nor_case(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["convert"]) == 2
+    assert main(["frobnicate"]) == 2
     err = capsys.readouterr().err
-    assert "'convert'" in err
+    assert "'frobnicate'" in err
     assert "solve" in err
-
-
-def test_excel_not_yet_readable(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    path = tmp_path / "case.xlsx"
-    assert_user_error(*run(capsys, "solve", str(path)), str(path), ".otm")
 
 
 def test_unknown_option_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> None:

@@ -25,3 +25,13 @@ def document(qtbot, example_case):
 def selection(qtbot):
     """An empty selection."""
     return Selection()
+
+
+@pytest.fixture(autouse=True)
+def _no_blocking_questions(monkeypatch):
+    """A question box would wait for a click that never comes offscreen: by
+    default every question is answered "Discard"; tests that care patch it."""
+    from PySide6.QtWidgets import QMessageBox
+
+    monkeypatch.setattr(QMessageBox, "question",
+                        lambda *a, **k: QMessageBox.StandardButton.Discard)

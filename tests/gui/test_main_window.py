@@ -22,8 +22,8 @@ def _fresh_settings(tmp_path, monkeypatch):
 
 
 @pytest.fixture
-def window(qtbot):
-    w = MainWindow()
+def window(qtbot, tmp_path):
+    w = MainWindow(autosave_folder=tmp_path / "autosave")
     qtbot.addWidget(w)
     w.show()
     return w
@@ -116,13 +116,170 @@ def test_help_and_about(window, qtbot, monkeypatch):
     assert "Version" in shown[0]
 
 
-def test_layout_is_remembered(qtbot):
-    first = MainWindow()
+def test_layout_is_remembered(qtbot, tmp_path):
+    first = MainWindow(autosave_folder=tmp_path)
     qtbot.addWidget(first)
     first.show()
     first.trajectory_dock.hide()
     first.close()
-    second = MainWindow()
+    second = MainWindow(autosave_folder=tmp_path)
     qtbot.addWidget(second)
     second.show()
     assert not second.trajectory_dock.isVisible()
+
+
+def test_autosave_and_recovery_after_a_crash(qtbot, tmp_path, monkeypatch):
+    folder = tmp_path / "auto"
+    folder.mkdir()
+    first = MainWindow(autosave_folder=folder)
+    qtbot.addWidget(first)
+    doc = first.document
+    assert not first.autosaver.save_now()  # nothing unsaved: nothing written
+    doc.edit(set_field(doc.case, "rest.x", doc.case.rest.x + 2.0), "Move POR")
+    assert first.autosaver.timer.interval() == 60_000
+    first.autosaver.timer.timeout.emit()  # the minute passes
+    assert (folder / "autosave.otm").is_file()
+    edited = doc.case
+    # The program dies here: no close, the autosave stays behind.
+    second = MainWindow(autosave_folder=folder)
+    qtbot.addWidget(second)
+    monkeypatch.setattr(QMessageBox, "question",
+                        lambda *a, **k: QMessageBox.StandardButton.Yes)
+    assert second.offer_recovery()
+    assert second.document.case == edited
+    assert second.isWindowModified()  # recovered work still has to be saved
+    # Declining discards the copy.
+    third = MainWindow(autosave_folder=folder)
+    qtbot.addWidget(third)
+    monkeypatch.setattr(QMessageBox, "question",
+                        lambda *a, **k: QMessageBox.StandardButton.No)
+    assert not third.offer_recovery()
+    assert not (folder / "autosave.otm").exists()
+    for w in (first, second):  # closing them at the end must not ask
+        w.document.undo_stack.setClean()
+
+
+def test_a_clean_close_leaves_no_autosave(window, tmp_path, monkeypatch):
+    doc = window.document
+    doc.edit(set_field(doc.case, "rest.x", doc.case.rest.x + 2.0), "Move POR")
+    assert window.autosaver.save_now()
+    monkeypatch.setattr(QMessageBox, "question",
+                        lambda *a, **k: QMessageBox.StandardButton.Discard)
+    assert window.close()
+    assert not (tmp_path / "autosave" / "autosave.otm").exists()
+
+
+def test_recent_files_list_the_last_opened(window, tmp_path):
+    from core import save_case
+
+    paths = []
+    for i in range(3):
+        path = tmp_path / f"case{i}.otm"
+        save_case(window.document.case, path)
+        assert window.open_path(path)
+        paths.append(path.resolve())
+    assert window.recent_files()[:3] == paths[::-1]
+    window._fill_recent_menu()
+    names = [a.text() for a in window.recent_menu.actions()]
+    assert names[0] == "&1 case2.otm"
+    window.recent_menu.actions()[2].trigger()
+    assert window.document.path.resolve() == paths[0]
+
+
+def test_dropping_a_case_file_opens_it(window, tmp_path, qtbot):
+    from PySide6.QtCore import QMimeData, QPoint, Qt, QUrl
+    from PySide6.QtGui import QDropEvent
+
+    from core import save_case
+
+    path = tmp_path / "dropped.otm"
+    save_case(set_field(window.document.case, "title", "Dropped"), path)
+    mime = QMimeData()
+    mime.setUrls([QUrl.fromLocalFile(str(path))])
+    event = QDropEvent(QPoint(10, 10), Qt.DropAction.CopyAction, mime,
+                       Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier)
+    window.dropEvent(event)
+    assert window.document.case.title == "Dropped"
+    text = QMimeData()
+    text.setUrls([QUrl.fromLocalFile(str(tmp_path / "notes.txt"))])
+    assert window._dropped_path(text) is None
+
+
+def test_export_pdf_from_the_window_matches_the_headless_report(window, tmp_path):
+    """File › Export PDF… and `otm report` give the same text (dates aside)."""
+    import re
+    import subprocess
+    import sys
+    import unicodedata
+
+    from core.casefile import read_example
+
+    gui_pdf = tmp_path / "gui.pdf"
+    window.set_paper("a4")
+    assert window.export_pdf_to(gui_pdf)
+    cli_pdf = tmp_path / "cli.pdf"
+    subprocess.run([sys.executable, "-m", "gui.cli", "report", "--example", "-o", str(cli_pdf),
+                    "--paper", "a4"], check=True, capture_output=True, timeout=120)
+
+    def text(path):
+        out = subprocess.run(["pdftotext", "-layout", str(path), "-"], check=True,
+                             capture_output=True, text=True).stdout
+        out = unicodedata.normalize("NFKC", out)
+        return re.sub(r"\d{4}-\d{2}-\d{2}[ T]?[\d:]*( ?[+-]\d{2}:?\d{2}| UTC)?", "DATE", out)
+
+    assert window.document.case == read_example()[0]
+    assert text(gui_pdf) == text(cli_pdf)
+    assert "1.95" in text(gui_pdf)
+
+
+def test_export_excel_needs_a_solved_case(window, tmp_path):
+    doc = window.document
+    doc.edit(set_field(doc.case, "vehicle.drag_factor", 0.0), "bad")
+    assert not window._can_report("export")
+    assert window.last_error is not None
+    assert "drag_factor" in window.last_error.informativeText()
+
+
+def test_import_excel_fills_the_templates_of_the_open_case(window, tmp_path):
+    """A colleague's sheet laid out like Table 1: the templates replace the
+    current ones in one undoable step; the rest of the case stays."""
+    from openpyxl import Workbook
+
+    from core.casefile import read_example
+
+    example = read_example()[0]
+    book = Workbook()
+    sheet = book.active
+    sheet.append(["Scene data, templates"])
+    sheet.append(["Yaw [deg]", "Roll (rolls)", "Δs (ft)", "y (ft)", "notes"])
+    from core.units import FOOT
+    for tp in example.templates:
+        sheet.append([tp.yaw * 57.29577951308232, tp.roll / 6.283185307179586,
+                      round(tp.ds / FOOT, 6), round(tp.y / FOOT, 6), ""])
+    path = tmp_path / "colleague.xlsx"
+    book.save(path)
+    doc = window.document
+    doc.edit(set_field(doc.case, "rest.x", doc.case.rest.x + 1.0), "Move POR")
+    moved = doc.case
+    from core.edit import delete_templates
+    doc.edit(delete_templates(doc.case, range(3, 17)), "Delete rows")
+    assert len(doc.case.templates) == 3
+    assert window.import_path(path)
+    assert len(doc.case.templates) == 17
+    assert doc.case.rest == moved.rest
+    for got, want in zip(doc.case.templates, example.templates, strict=True):
+        assert got.ds == pytest.approx(want.ds, abs=1e-9)
+        assert got.yaw == pytest.approx(want.yaw, abs=1e-9)
+    assert "17 templates" in window.last_info.text()
+    window.undo_action.trigger()
+    assert len(doc.case.templates) == 3
+
+
+def test_export_excel_then_open_gives_the_case_back(window, tmp_path):
+    path = tmp_path / "out.xlsx"
+    assert window.export_path(path)
+    before = window.document.case
+    window.new_file()
+    assert window.open_path(path)
+    assert window.document.case == before
+    assert window.document.path is None  # a workbook opens unsaved; Save writes .otm

@@ -1,0 +1,1474 @@
+"""Excel workbooks (``.xlsx``): a case and its results as reconstructionists
+keep them, and templates from their own sheets.
+
+A workbook written here (:func:`write_workbook`) has four sheets, each under
+a title block naming the program, its version and the date:
+
+- **Case**: every input of the case, one row each: label, value, unit, the
+  machine key of the ``.otm`` file (``vehicle.drag_factor``) and a note.
+  Values are in the case's units, exactly as a ``.otm`` file holds them.
+- **Templates**: Table 1, the template inputs (shaded) and the derived
+  columns, with units in the header, the paper's decimals and a Σ row.
+- **Solutions**: Table 2, from :data:`core.tables.SOLUTION_COLUMNS`.
+- **POR curves**: the data behind Figs 5–6 over the roll (blank where no
+  ejection is admissible) and two native scatter charts.
+
+:func:`read_workbook` reads such a workbook back into an equal case.
+:func:`read_templates` reads the templates of any sheet laid out like
+Table 1: the header row is found by its column names (Δs or ds or distance,
+x, y or lateral, roll or θ, yaw or ψ), in any order, with the units its
+header gives; derived columns are ignored, blank rows skipped, and reading
+stops at a Σ / total / sum row.
+
+Reading never trusts the file. Its size, its zip structure and its XML (no
+DTD, no entity declarations) are checked before openpyxl parses it, and
+openpyxl itself parses through defusedxml. Sheets are read in read-only
+mode, at most :data:`MAX_ROWS` rows each. Formulas are read from the values
+a spreadsheet program saved with them. Every problem names the sheet and the
+cell (``Templates!C7``), and all of them come in one
+:class:`~core.case.CaseError`.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import io
+import itertools
+import json
+import math
+import os
+import re
+import warnings
+import zipfile
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+from typing import Any, Literal
+
+from defusedxml import DefusedXmlException
+from openpyxl import Workbook, load_workbook
+from openpyxl.cell.cell import ILLEGAL_CHARACTERS_RE
+from openpyxl.chart import Reference, ScatterChart, Series
+from openpyxl.styles import Border, Font, PatternFill, Side
+from openpyxl.utils import column_index_from_string, get_column_letter
+from openpyxl.worksheet.datavalidation import DataValidation
+
+from .case import (
+    PATH_INPUTS,
+    Case,
+    CaseError,
+    Occupant,
+    Problem,
+    Rest,
+    Slide,
+    Template,
+    Vehicle,
+    validate,
+)
+from .casefile import FORMAT, MAX_FILE_BYTES, VERSION, case_from_dict, case_to_dict, write_atomic
+from .result import Result
+from .tables import SOLUTION_COLUMNS, Column, template_columns
+from .text import direction_name
+from .units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
+
+PROGRAM = "OTM — Occupant Trajectory Model"
+
+SHEET_CASE = "Case"
+SHEET_TEMPLATES = "Templates"
+SHEET_SOLUTIONS = "Solutions"
+SHEET_CURVES = "POR curves"
+
+MAX_ROWS = 10_000
+"""Most rows a sheet that is read may have."""
+
+MAX_COLUMNS = 60
+"""Columns of a sheet that are looked at; cells further right are ignored."""
+
+MAX_UNPACKED_BYTES = 256 * 2**20
+"""Most bytes the members of a workbook's zip archive may unpack to."""
+
+MAX_MEMBERS = 5_000
+"""Most members a workbook's zip archive may have."""
+
+MAX_CURVE_ROWS = 2_000
+"""About how many samples of the POR curves the workbook lists (of the solver's ~6,000)."""
+
+HEADER_SCAN_ROWS = 30
+"""How many rows from the top of a sheet are searched for its header row."""
+
+HEADER_ROW = 6
+"""The header row of every sheet this module writes (below the title block)."""
+
+_INPUT_FILL = PatternFill("solid", fgColor="FFF2CC")
+_HEADER_FILL = PatternFill("solid", fgColor="E7E6E6")
+_BOLD = Font(bold=True)
+_RULE = Border(bottom=Side(style="thin"))
+_TOP_RULE = Border(top=Side(style="thin"))
+
+_OLE_MAGIC = b"\xd0\xcf\x11\xe0\xa1\xb1\x1a\xe1"
+_DTD_MARKERS = tuple((m, m.encode(enc)) for m in ("<!DOCTYPE", "<!ENTITY")
+                     for enc in ("ascii", "utf-16-le", "utf-16-be"))
+_XML_SUFFIXES = (".xml", ".rels", ".vml")
+_CELL_VALUE = re.compile(r'<c r="([A-Z]{1,3}[0-9]+)"([^>]*)><v>([^<]*)</v>')
+_NUMBER_TEXT = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
+_TOTAL_TEXT = re.compile(r"^(σ|∑|sum|sums|total|totals)\b")
+_SECTIONS = ("vehicle", "occupant", "slide", "rest")
+
+
+def program_version() -> str:
+    """The installed version of OTM, or ``"development"`` from a bare source tree."""
+    try:
+        return version("otm")
+    except PackageNotFoundError:
+        return "development"
+
+
+def number_format(decimals: int) -> str:
+    """Excel's number format for ``decimals`` digits after the point (``0.00``)."""
+    return "0" if decimals <= 0 else "0." + "0" * decimals
+
+
+def input_format(decimals: int) -> str:
+    """Excel's number format for a typed input: ``decimals`` digits, up to two more."""
+    return number_format(decimals) + ("##" if decimals > 0 else ".##")
+
+
+# -- the Case sheet's rows -------------------------------------------------------------
+
+Kind = Literal["number", "flag", "choice", "text", "json"]
+
+
+@dataclass(frozen=True)
+class _Param:
+    """One row of the Case sheet: its label, what its value measures, its note."""
+
+    label: str
+    kind: Kind
+    quantity: Quantity = "none"
+    note: str = ""
+    options: tuple[str, ...] = ()
+
+
+_PARAMS: dict[str, _Param] = {
+    "format": _Param("File format", "text", note="always otm-case"),
+    "version": _Param("File format version", "number"),
+    "title": _Param("Title", "text"),
+    "units": _Param("Units", "choice", note="us: ft, ft/s; si: m, m/s. Angles in degrees, "
+                    "rates in deg/s, roll in roll numbers", options=UNIT_NAMES),
+    "vehicle.drag_factor": _Param("Drag factor μ", "number", "none", "Eqs 1–5, > 0"),
+    "vehicle.cg_height": _Param("CG height above the ground z₀", "number", "length"),
+    "vehicle.initial_roll_rate": _Param("Initial roll rate θ̇₀", "number", "rate",
+                                        "at the first template"),
+    "vehicle.initial_yaw_rate": _Param("Initial yaw rate ψ̇₀", "number", "rate",
+                                       "at the first template"),
+    "vehicle.scale_roll_rate": _Param("Scale the roll rate by κ (Eq 10)", "flag",
+                                      note="TRUE or FALSE"),
+    "vehicle.path_model": _Param("Path model", "choice",
+                                 note="interpolated (Eqs 6–9) or polyline",
+                                 options=("interpolated", "polyline")),
+    "vehicle.length": _Param("Vehicle length", "number", "length", "for the drawings only"),
+    "vehicle.width": _Param("Vehicle width", "number", "length", "for the drawings only"),
+    "path_input": _Param("Templates give", "choice",
+                         note="ds_y: Δs and y (Table 1); xy: x and y",
+                         options=PATH_INPUTS),
+    "occupant.chi": _Param("Seat χ, fore–aft from the CG", "number", "length", "forward +"),
+    "occupant.rho": _Param("Seat ρ, from the CG across the vehicle", "number", "length",
+                           "in the e_V2–e_V3 plane (Eq 11)"),
+    "occupant.phi": _Param("Seat φ, from e_V2 (left) towards e_V3 (roof)", "number", "angle"),
+    "occupant.lateral": _Param("Seat offset to the left of the CG", "number", "length",
+                               "instead of ρ and φ"),
+    "occupant.height": _Param("Seat offset above the CG", "number", "length",
+                              "instead of ρ and φ"),
+    "occupant.chi_dot": _Param("Fore–aft ejection speed χ̇", "number", "speed", "Eq 16"),
+    "occupant.gamma": _Param("Distance to the portal γ", "number", "length", "Eq 30"),
+    "occupant.portal": _Param("Portal", "choice", note="leading (Eq 27) or trailing (Eq 28)",
+                              options=("leading", "trailing")),
+    "slide.mu_min": _Param("Slide friction μ_min", "number", "none", "Eq 38"),
+    "slide.mu_max": _Param("Slide friction μ_max", "number", "none", "Eq 38"),
+    "rest.x": _Param("Point of rest x", "number", "length"),
+    "rest.y": _Param("Point of rest y", "number", "length"),
+    "rest.tolerance": _Param("Match tolerance", "number", "length",
+                             "radius within which a computed POR matches"),
+}
+_UNCERTAINTY = _Param("Uncertainty", "json", note="JSON, in the case's units "
+                      "(interfaces.md §3)")
+
+
+def _param(key: str) -> _Param | None:
+    if key == "uncertainty" or key.startswith("uncertainty."):
+        return _UNCERTAINTY
+    return _PARAMS.get(key)
+
+
+def case_items(case: Case) -> list[tuple[str, object]]:
+    """The Case sheet's (key, value) rows: the ``.otm`` file's fields but the
+    templates, flattened to dotted keys, in the file's order and units.
+
+    The uncertainty block gives one row per uncertain input, its value the
+    JSON text of the input's distribution.
+    """
+    items: list[tuple[str, object]] = []
+    for key, value in case_to_dict(case).items():
+        if key == "templates":
+            continue
+        if key == "uncertainty":
+            if not value:
+                items.append(("uncertainty", json.dumps(value)))
+            items += [(f"uncertainty.{name}", json.dumps(spec, ensure_ascii=False))
+                      for name, spec in value.items()]
+        elif isinstance(value, dict):
+            items += [(f"{key}.{name}", item) for name, item in value.items()]
+        else:
+            items.append((key, value))
+    return items
+
+
+# -- writing ---------------------------------------------------------------------------
+
+
+def write_workbook(case: Case, result: Result, path: str | os.PathLike[str]) -> None:
+    """Write ``case`` and its solved ``result`` to the workbook ``path``, atomically.
+
+    The file is built in memory and then written through
+    :func:`core.casefile.write_atomic`: an interrupted save leaves the old
+    file as it was. ``result`` must be ``solve(case)``.
+    """
+    if result.case != case:
+        raise ValueError("write_workbook: the result is not the result of this case")
+    data = workbook_bytes(case, result)
+    write_atomic(path, lambda handle: handle.write(data), binary=True)
+
+
+def save_workbook(case: Case, path: str | os.PathLike[str]) -> None:
+    """Solve ``case`` and write it to the workbook ``path`` (``save_case`` for .xlsx).
+
+    A case that cannot be solved is still saved: the Case and Templates
+    sheets hold its inputs, the derived columns and sheets stay empty and
+    say why, so that work in progress is never lost.
+    """
+    from .solutions import solve
+
+    try:
+        result: Result | None = solve(case)
+        unsolved: list[Problem] = []
+    except CaseError as exc:
+        result, unsolved = None, exc.problems
+    data = workbook_bytes(case, result, unsolved)
+    write_atomic(path, lambda handle: handle.write(data), binary=True)
+
+
+def workbook_bytes(case: Case, result: Result | None,
+                   unsolved: Sequence[Problem] = ()) -> bytes:
+    """The ``.xlsx`` file of ``case`` (and ``result``, if it was solved) as bytes."""
+    return _Writer(case, result, unsolved).build()
+
+
+class _Writer:
+    """Builds the four sheets of one workbook."""
+
+    def __init__(self, case: Case, result: Result | None,
+                 unsolved: Sequence[Problem]) -> None:
+        self.case = case
+        self.result = result
+        self.unsolved = list(unsolved)
+        self.system = unit_system(case.units if case.units in UNIT_NAMES else "us")
+        self.stamp = f"Version {program_version()}, written {dt.date.today().isoformat()}"
+        self.book = Workbook()
+        # Numbers that openpyxl's 16 significant digits would not give back exactly
+        # (sheet title -> cell -> shortest exact text), put right after saving.
+        self.exact: dict[str, dict[str, str]] = {}
+
+    def build(self) -> bytes:
+        book = self.book
+        book.remove(book.active)
+        book.properties.creator = f"OTM {program_version()}"
+        book.properties.title = _clean(self.case.title)
+        self._case_sheet(book.create_sheet(SHEET_CASE))
+        self._templates_sheet(book.create_sheet(SHEET_TEMPLATES))
+        self._solutions_sheet(book.create_sheet(SHEET_SOLUTIONS))
+        self._curves_sheet(book.create_sheet(SHEET_CURVES))
+        buffer = io.BytesIO()
+        book.save(buffer)
+        paths = {ws.title: ws.path.lstrip("/") for ws in book.worksheets}
+        return _put_exact_numbers(buffer.getvalue(),
+                                  {paths[title]: cells for title, cells in self.exact.items()})
+
+    # cells
+
+    def text(self, ws: Any, row: int, column: int, value: str) -> Any:
+        """A text cell that stays text, even if it starts with =, +, - or @."""
+        cell = ws.cell(row=row, column=column)
+        cell.value = _clean(value)
+        cell.data_type = "s"
+        if value[:1] in ("=", "+", "-", "@"):
+            cell.quotePrefix = True
+        return cell
+
+    def number(self, ws: Any, row: int, column: int, value: float | None,
+               fmt: str | None = None, exact: bool = False) -> Any:
+        """A number cell; blank for None, NaN or ±inf (never a "nan" string)."""
+        cell = ws.cell(row=row, column=column)
+        if value is None or not math.isfinite(value):
+            return cell
+        cell.value = value
+        if fmt is not None:
+            cell.number_format = fmt
+        if exact and isinstance(value, float) and float(f"{value:.16g}") != value:
+            self.exact.setdefault(ws.title, {})[cell.coordinate] = repr(value)
+        return cell
+
+    def value(self, ws: Any, row: int, column: int, value: object) -> Any:
+        """A Case-sheet value as the ``.otm`` holds it: text, TRUE/FALSE or an exact number."""
+        if isinstance(value, str):
+            return self.text(ws, row, column, value)
+        if isinstance(value, bool):
+            cell = ws.cell(row=row, column=column)
+            cell.value = value
+            return cell
+        if isinstance(value, (int, float)):
+            return self.number(ws, row, column, value, exact=True)
+        return self.text(ws, row, column, json.dumps(value, ensure_ascii=False))
+
+    # layout
+
+    def title_block(self, ws: Any, caption: str) -> None:
+        """Program, version and date, the case's title and what the sheet shows."""
+        ws.cell(row=1, column=1, value=PROGRAM).font = Font(bold=True, size=14)
+        ws.cell(row=2, column=1, value=self.stamp)
+        self.text(ws, 3, 1, self.case.title or "(untitled case)").font = _BOLD
+        ws.cell(row=4, column=1, value=caption).font = Font(italic=True)
+
+    def header(self, ws: Any, headers: Sequence[str], widths: Sequence[float],
+               inputs: Sequence[bool] = ()) -> None:
+        """The header row, frozen and repeated on printed pages."""
+        for j, (head, width) in enumerate(zip(headers, widths, strict=True), 1):
+            cell = self.text(ws, HEADER_ROW, j, head)
+            cell.font = _BOLD
+            cell.border = _RULE
+            cell.fill = _INPUT_FILL if j <= len(inputs) and inputs[j - 1] else _HEADER_FILL
+            ws.column_dimensions[get_column_letter(j)].width = width
+        ws.freeze_panes = ws.cell(row=HEADER_ROW + 1, column=1).coordinate
+        ws.print_title_rows = f"{HEADER_ROW}:{HEADER_ROW}"
+
+    # sheets
+
+    def _case_sheet(self, ws: Any) -> None:
+        system = self.system
+        self.title_block(ws, "Case parameters, in the case's units, as the .otm file holds "
+                         "them; the Key column is what OTM reads back")
+        self.header(ws, ["Parameter", "Value", "Unit", "Key", "Notes"], [44, 24, 9, 30, 50])
+        occupant = self.case.occupant
+        for i, (key, value) in enumerate(case_items(self.case)):
+            row = HEADER_ROW + 1 + i
+            spec = _param(key) or _Param(key, "text")
+            label = spec.label if not key.startswith("uncertainty.") else \
+                f"Uncertainty of {key.removeprefix('uncertainty.')}"
+            self.text(ws, row, 1, label)
+            cell = self.value(ws, row, 2, value)
+            cell.fill = _INPUT_FILL
+            if spec.kind == "number" and spec.quantity != "none":
+                self.text(ws, row, 3, system.label(spec.quantity))
+            self.text(ws, row, 4, key).font = Font(color="595959")
+            note = spec.note
+            if key == "occupant.rho" and math.isfinite(occupant.lateral):
+                length = system.label("length")
+                note = (f"{note}; seat offsets: {system.from_si(occupant.lateral, 'length'):.3g} "
+                        f"{length} left, {system.from_si(occupant.height, 'length'):.3g} "
+                        f"{length} up")
+            if note:
+                self.text(ws, row, 5, note)
+            if spec.options:
+                choice = DataValidation(type="list", formula1=f'"{",".join(spec.options)}"',
+                                        allow_blank=False)
+                ws.add_data_validation(choice)
+                choice.add(cell)
+
+    def _templates_sheet(self, ws: Any) -> None:
+        case, result, system = self.case, self.result, self.system
+        cols = template_columns(case.path_input)
+        inputs = {"x", "y", "roll", "yaw"} if case.path_input == "xy" else \
+            {"ds", "y", "roll", "yaw"}
+        length = system.label("length")
+        self.title_block(ws, f"Table 1: vehicle templates, lengths in {length}, angles in "
+                         "degrees, roll in roll numbers; shaded columns are the inputs")
+        heads = [c.header(system) for c in cols]
+        self.header(ws, heads, [max(len(h) + 3, 9) for h in heads],
+                    [c.key in inputs for c in cols])
+        typed = case_to_dict(case)["templates"]
+        derived = result.templates if result is not None else ()
+        first = HEADER_ROW + 1
+        for i, given in enumerate(typed):
+            row = first + i
+            for j, col in enumerate(cols, 1):
+                fmt = number_format(col.decimals)
+                if col.key in inputs:
+                    # The paper's decimals, and up to two more where a user typed them.
+                    self.number(ws, row, j, given.get(col.key), input_format(col.decimals),
+                                exact=True).fill = _INPUT_FILL
+                elif col.key == "point":
+                    self.number(ws, row, j, i, fmt)
+                elif i < len(derived):
+                    self.number(ws, row, j, col.value(derived[i], system), fmt)
+        sigma = first + len(typed)
+        for j, col in enumerate(cols, 1):
+            ws.cell(row=sigma, column=j).border = _TOP_RULE
+            if col.key == "point":
+                self.text(ws, sigma, j, "Σ").font = _BOLD
+            elif result is not None and col.key == "dt":
+                self.number(ws, sigma, j, result.vehicle.roll_time, number_format(col.decimals))
+            elif result is not None and col.key == "ds":
+                self.number(ws, sigma, j, system.from_si(result.vehicle.roll_distance, "length"),
+                            number_format(col.decimals))
+        self._summary(ws, sigma + 2)
+
+    def _summary(self, ws: Any, row: int) -> None:
+        result, system = self.result, self.system
+        if result is None:
+            self._unsolved(ws, row)
+            return
+        v = result.vehicle
+        length, road = system.label("length"), system.label("road_speed")
+
+        def show(value: float, quantity: Quantity, decimals: int) -> str:
+            return f"{system.from_si(value, quantity):.{decimals}f}"
+
+        lines = [
+            f"Trip speed {show(v.trip_speed, 'road_speed', 1)} {road}, roll time "
+            f"{v.roll_time:.2f} s, roll distance {show(v.roll_distance, 'length', 1)} {length}, "
+            f"{abs(v.total_roll) / (2 * math.pi):.2f} rolls, {direction_name(v.roll_direction)}.",
+            (f"Roll-rate scale κ = {v.roll_rate_scale_eq10:.5f} (applied)"
+             if self.case.vehicle.scale_roll_rate else
+             f"Roll-rate scale κ = 1 (off; Eq 10 would give {v.roll_rate_scale_eq10:.5f})")
+            + f"; path model {self.case.vehicle.path_model}: the path ends at "
+            f"({show(v.path_end_x, 'length', 1)}, {show(v.path_end_y, 'length', 1)}) {length}.",
+        ]
+        for k, line in enumerate(lines):
+            self.text(ws, row + k, 1, line)
+
+    def _unsolved(self, ws: Any, row: int) -> None:
+        self.text(ws, row, 1, "Not solved: the case has problems, so the derived values "
+                  "are left empty.").font = _BOLD
+        for k, problem in enumerate(self.unsolved[:20], 1):
+            self.text(ws, row + k, 1, str(problem))
+
+    def _solutions_sheet(self, ws: Any) -> None:
+        case, result, system = self.case, self.result, self.system
+        length = system.label("length")
+        n = len(result.solutions) if result is not None else 0
+
+        def show(value: float) -> str:
+            return f"{system.from_si(value, 'length'):.1f}"
+
+        self.title_block(ws, f"Table 2: ejection solutions ({n}; point of rest "
+                         f"({show(case.rest.x)}, {show(case.rest.y)}) {length}, tolerance "
+                         f"{show(case.rest.tolerance)} {length}, μ_slide "
+                         f"{case.slide.mu_min:g}–{case.slide.mu_max:g})")
+        cols: tuple[Column, ...] = SOLUTION_COLUMNS
+        heads = ["#"] + [c.header(system) for c in cols]
+        self.header(ws, heads, [max(len(h) + 3, 8) for h in heads])
+        first = HEADER_ROW + 1
+        if result is None:
+            self._unsolved(ws, first)
+            return
+        for k, solution in enumerate(result.solutions):
+            self.number(ws, first + k, 1, k + 1, "0")
+            for j, col in enumerate(cols, 2):
+                self.number(ws, first + k, j, col.value(solution, system),
+                            number_format(col.decimals))
+        note = (f"Roll numbers and angles are magnitudes; the roll is "
+                f"{direction_name(result.vehicle.roll_direction)}." if n else
+                "No ejection time brings the occupant within the tolerance of the point of rest.")
+        self.text(ws, first + n + 1, 1, note)
+
+    def _curves_sheet(self, ws: Any) -> None:
+        case, result, system = self.case, self.result, self.system
+        length = system.label("length")
+        self.title_block(ws, "Points of rest over the roll (the paper's Figs 5–6), in "
+                         f"{length}; blank where no ejection is admissible")
+        lo, hi = f"{case.slide.mu_min:g}", f"{case.slide.mu_max:g}"
+        heads = ["|roll number| (roll #)", "t (s)", f"vehicle x ({length})",
+                 f"vehicle y ({length})", f"landing x ({length})", f"landing y ({length})",
+                 f"POR x, μ_min {lo} ({length})", f"POR y, μ_min {lo} ({length})",
+                 f"POR x, μ_max {hi} ({length})", f"POR y, μ_max {hi} ({length})",
+                 f"actual POR x ({length})", f"actual POR y ({length})"]
+        self.header(ws, heads, [max(len(h) + 2, 10) for h in heads])
+        if result is None:
+            self._unsolved(ws, HEADER_ROW + 1)
+            return
+        c = result.curves
+        rest_x = system.from_si(case.rest.x, "length")
+        rest_y = system.from_si(case.rest.y, "length")
+        series = [(c.vehicle_x, c.vehicle_y), (c.land_x, c.land_y), (c.por_min_x, c.por_min_y),
+                  (c.por_max_x, c.por_max_y)]
+        factor = system.factor("length")
+        keep = curve_samples(c.admissible)
+        columns = [[abs(float(c.roll_number[i])) for i in keep], [float(c.t[i]) for i in keep]]
+        for xs, ys in series:
+            columns.append([float(xs[i]) / factor for i in keep])
+            columns.append([float(ys[i]) / factor for i in keep])
+        formats = ["0.000", "0.0000"] + ["0.00"] * (len(heads) - 2)
+        first = HEADER_ROW + 1
+        for k in range(len(keep)):
+            row = first + k
+            for j, values in enumerate(columns, 1):
+                self.number(ws, row, j, values[k], formats[j - 1])
+            self.number(ws, row, 11, rest_x, "0.00")
+            self.number(ws, row, 12, rest_y, "0.00")
+        last = first + len(keep) - 1
+        if not keep:
+            return
+        roll = Reference(ws, min_col=1, min_row=first, max_row=last)
+        anchor = get_column_letter(len(heads) + 2)
+        ws.add_chart(self._chart(ws, roll, last, [3, 7, 9, 11],
+                                 "Longitudinal point of rest over the roll (Fig 5)",
+                                 f"x ({length})"), f"{anchor}{HEADER_ROW}")
+        ws.add_chart(self._chart(ws, roll, last, [4, 8, 10, 12],
+                                 "Lateral point of rest over the roll (Fig 6)",
+                                 f"y ({length})"), f"{anchor}{HEADER_ROW + 24}")
+
+    def _chart(self, ws: Any, roll: Reference, last: int, columns: Sequence[int],
+               title: str, axis: str) -> ScatterChart:
+        chart = ScatterChart()
+        chart.title = title
+        chart.style = 2
+        chart.height, chart.width = 11.0, 22.0
+        chart.x_axis.title = "|roll number|"
+        chart.y_axis.title = axis
+        # openpyxl 3.1 hides both axes unless told otherwise.
+        chart.x_axis.delete = False
+        chart.y_axis.delete = False
+        chart.x_axis.scaling.min = 0
+        chart.x_axis.axPos = "b"
+        # Each axis at the other's minimum: lateral positions are negative.
+        chart.x_axis.crosses = "min"
+        chart.y_axis.crosses = "min"
+        chart.display_blanks = "gap"
+        chart.legend.position = "b"
+        for column in columns:
+            values = Reference(ws, min_col=column, min_row=HEADER_ROW, max_row=last)
+            line = Series(values, roll, title_from_data=True)
+            line.marker.symbol = "none"
+            line.smooth = False
+            chart.series.append(line)
+        return chart
+
+
+def curve_samples(admissible: Sequence[bool] | Any, most: int = MAX_CURVE_ROWS) -> list[int]:
+    """Indices of the solver's samples that the POR curves sheet lists.
+
+    Every k-th sample, k chosen so that about ``most`` rows remain, and the
+    samples on both sides of each change of admissibility, so that the blank
+    gaps start and end where the solver's do, and the last sample.
+    """
+    n = len(admissible)
+    if n == 0:
+        return []
+    step = max(1, math.ceil(n / most))
+    keep = set(range(0, n, step)) | {n - 1}
+    for i in range(1, n):
+        if bool(admissible[i]) != bool(admissible[i - 1]):
+            keep.update((i - 1, i))
+    return sorted(keep)
+
+
+def _clean(text: str) -> str:
+    """``text`` without the control characters an .xlsx cannot hold."""
+    return ILLEGAL_CHARACTERS_RE.sub("", text)
+
+
+def _put_exact_numbers(data: bytes, patches: dict[str, dict[str, str]]) -> bytes:
+    """Rewrite the listed number cells of the saved workbook with their exact text.
+
+    openpyxl writes numbers with 16 significant digits; some doubles need 17
+    to read back exactly (37.568592028827496°), and a case must survive the
+    round trip unchanged.
+    """
+    patches = {name: cells for name, cells in patches.items() if cells}
+    if not patches:
+        return data
+    source = zipfile.ZipFile(io.BytesIO(data))
+    out = io.BytesIO()
+    with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as target:
+        for info in source.infolist():
+            body = source.read(info)
+            cells = patches.get(info.filename)
+            if cells:
+                done: set[str] = set()
+
+                def exact(match: re.Match[str], cells: dict[str, str] = cells,
+                          done: set[str] = done) -> str:
+                    ref = match.group(1)
+                    if ref not in cells:
+                        return match.group(0)
+                    done.add(ref)
+                    return f'<c r="{ref}"{match.group(2)}><v>{cells[ref]}</v>'
+
+                body = _CELL_VALUE.sub(exact, body.decode("utf-8")).encode("utf-8")
+                if done != set(cells):
+                    raise RuntimeError(f"cells {sorted(set(cells) - done)} of {info.filename} "
+                                       "were not written as openpyxl used to write them")
+            target.writestr(info, body)
+    return out.getvalue()
+
+
+# -- opening a workbook safely ---------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Cell:
+    """One cell as read: its value (a formula's saved result), its formula, if an error."""
+
+    value: object = None
+    formula: str | None = None
+    error: bool = False
+
+    @property
+    def blank(self) -> bool:
+        if self.formula is not None and self.value is None:
+            return False
+        return self.value is None or (isinstance(self.value, str) and not self.value.strip())
+
+
+_EMPTY = _Cell()
+
+
+class _Book:
+    """A workbook opened twice, read-only: for formulas and for their saved values."""
+
+    def __init__(self, raw: bytes, source: str) -> None:
+        self.source = source
+        self.formulas = self._load(raw, data_only=False)
+        try:
+            self.values = self._load(raw, data_only=True)
+        except BaseException:
+            self.formulas.close()
+            raise
+        self.names = [ws.title for ws in self.formulas.worksheets]
+
+    def _load(self, raw: bytes, data_only: bool) -> Any:
+        with self.guard(), warnings.catch_warnings():
+            # openpyxl warns about extensions it drops (data validation, slicers).
+            warnings.simplefilter("ignore")
+            return load_workbook(io.BytesIO(raw), read_only=True, data_only=data_only,
+                                 keep_links=False)
+
+    @contextmanager
+    def guard(self) -> Iterator[None]:
+        """Turn whatever openpyxl raises on a broken file into a CaseError.
+
+        openpyxl parses untrusted XML and can fail with almost any exception
+        (KeyError for a missing part, ParseError, ValueError, zlib.error...);
+        to the user each means the same: the file is damaged.
+        """
+        try:
+            yield
+        except CaseError:
+            raise
+        except Exception as exc:
+            name = type(exc).__name__
+            if _defused(exc):
+                message = ("holds XML with a DTD or entities, which a workbook never needs; "
+                           "refused as unsafe (an XML bomb or external-entity attack)")
+            else:
+                detail = str(exc).strip() or name
+                message = (f"cannot be read as an Excel workbook: it is damaged ({name}: "
+                           f"{detail[:160]})")
+            raise CaseError([Problem("file", message)], self.source) from None
+
+    def find(self, name: str) -> str | None:
+        """The worksheet called ``name`` (any letter case), or None."""
+        for title in self.names:
+            if title.strip().lower() == name.lower():
+                return title
+        return None
+
+    def rows(self, name: str, limit: int = MAX_ROWS, strict: bool = True) -> list[list[_Cell]]:
+        """The first ``limit`` rows of a worksheet, each as MAX_COLUMNS cells.
+
+        With ``strict``, a sheet with anything in row ``limit + 1`` is refused.
+        """
+        ws_f, ws_v = self.formulas[name], self.values[name]
+        with self.guard():
+            # Values first: a huge sheet is refused before it is parsed a second time.
+            values = list(ws_v.iter_rows(max_row=limit + 1, max_col=MAX_COLUMNS))
+        if len(values) > limit:
+            if strict and any(c.value is not None for c in values[limit]):
+                raise CaseError([Problem(name, f"the sheet has more than {limit:,} rows; a "
+                                         "case or a template table is far smaller. Is this "
+                                         "the right workbook?")], self.source)
+            del values[limit:]
+        out: list[list[_Cell]] = []
+        with self.guard():
+            formulas = ws_f.iter_rows(max_row=max(len(values), 1), max_col=MAX_COLUMNS)
+            for f_row, v_row in zip(formulas, values, strict=False):
+                cells = []
+                for f, v in zip(f_row, v_row, strict=False):
+                    if f.value is None and v.value is None:
+                        cells.append(_EMPTY)
+                        continue
+                    formula = None
+                    if f.data_type == "f":
+                        formula = str(getattr(f.value, "text", f.value) or "").lstrip("=")
+                    cells.append(_Cell(v.value, formula, v.data_type == "e"))
+                out.append(cells)
+        return out
+
+    def close(self) -> None:
+        self.formulas.close()
+        self.values.close()
+
+
+def _defused(exc: BaseException | None) -> bool:
+    """Whether defusedxml refused the XML behind ``exc`` (openpyxl wraps it)."""
+    seen = 0
+    while exc is not None and seen < 10:
+        if isinstance(exc, DefusedXmlException):
+            return True
+        exc, seen = exc.__cause__ or exc.__context__, seen + 1
+    return False
+
+
+def _open(path: str | os.PathLike[str]) -> _Book:
+    """Check the file's size, zip structure and XML, then open it with openpyxl."""
+    source = str(path)
+    p = Path(path)
+
+    def refuse(message: str) -> CaseError:
+        return CaseError([Problem("file", message)], source)
+
+    try:
+        if p.is_dir():
+            raise refuse("is a folder, not a workbook")
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise refuse(f"is {size / 2**20:.0f} MB; a workbook OTM reads is at most "
+                         f"{MAX_FILE_BYTES // 2**20} MB")
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise refuse("does not exist") from None
+    except OSError as exc:
+        raise refuse(f"cannot be read: {exc.strerror or exc}") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise refuse(f"is over {MAX_FILE_BYTES // 2**20} MB; a workbook OTM reads is smaller")
+    if raw.startswith(_OLE_MAGIC):
+        raise refuse("is an Excel 97–2003 workbook (.xls) or a password-protected one; "
+                     "save it as an Excel workbook (.xlsx) without a password")
+    if not raw.startswith(b"PK"):
+        raise refuse("is not an Excel workbook (.xlsx): it is not a zip archive")
+    try:
+        archive = zipfile.ZipFile(io.BytesIO(raw))
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, ValueError, OSError, EOFError):
+        raise refuse("is damaged or incomplete (truncated?): its zip archive cannot be "
+                     "opened") from None
+    with archive:
+        _check_archive(archive, refuse)
+    return _Book(raw, source)
+
+
+def _check_archive(archive: zipfile.ZipFile, refuse: Any) -> None:
+    """Refuse zip bombs, non-workbooks and XML with a DTD before openpyxl sees them."""
+    infos = archive.infolist()
+    if len(infos) > MAX_MEMBERS:
+        raise refuse(f"is a zip archive of {len(infos):,} parts; a workbook has far fewer")
+    names = {info.filename for info in infos}
+    if "mimetype" in names and b"opendocument" in archive.read("mimetype")[:200]:
+        raise refuse("is an OpenDocument spreadsheet (.ods); save it as an Excel workbook "
+                     "(.xlsx)")
+    if "[Content_Types].xml" not in names or not any(
+            n.startswith("xl/") and "workbook" in n for n in names):
+        raise refuse("is a zip archive but not an Excel workbook (it has no "
+                     "xl/workbook.xml)")
+    unpacked = sum(info.file_size for info in infos)
+    if unpacked > MAX_UNPACKED_BYTES:
+        raise refuse(f"unpacks to {unpacked / 2**20:,.0f} MB, more than "
+                     f"{MAX_UNPACKED_BYTES // 2**20} MB; refused (a zip bomb?)")
+    for info in infos:
+        if info.flag_bits & 0x1:
+            raise refuse(f"is encrypted ({info.filename}); save it without a password")
+        if not info.filename.lower().endswith(_XML_SUFFIXES) and \
+                info.filename != "[Content_Types].xml":
+            continue
+        try:
+            marker = _find_dtd(archive, info)
+        except (zipfile.BadZipFile, EOFError, OSError, ValueError, NotImplementedError,
+                RuntimeError) as exc:
+            raise refuse(f"is damaged: its part {info.filename} cannot be unpacked "
+                         f"({exc})") from None
+        except Exception as exc:  # zlib.error and the like: a damaged archive
+            raise refuse(f"is damaged: its part {info.filename} cannot be unpacked "
+                         f"({type(exc).__name__}: {exc})") from None
+        if marker:
+            raise refuse(f"its part {info.filename} declares a DTD or an entity ({marker}), "
+                         "which a workbook never needs; refused as unsafe (an XML bomb or "
+                         "external-entity attack)")
+
+
+def _find_dtd(archive: zipfile.ZipFile, info: zipfile.ZipInfo) -> str | None:
+    """The first DTD or entity declaration in a member, as text, or None."""
+    tail = b""
+    with archive.open(info) as handle:
+        while chunk := handle.read(1 << 16):
+            block = tail + chunk
+            for name, marker in _DTD_MARKERS:
+                if marker in block:
+                    return name
+            tail = block[-32:]
+    return None
+
+
+# -- reading: cells --------------------------------------------------------------------
+
+
+def _quote(value: object) -> str:
+    """A cell's value as a message shows it: "abc", 12.5, TRUE, 2024-01-31."""
+    if isinstance(value, str):
+        text = json.dumps(value, ensure_ascii=False)
+    elif isinstance(value, bool):
+        text = "TRUE" if value else "FALSE"
+    elif isinstance(value, (dt.date, dt.time)):
+        text = value.isoformat()
+    else:
+        text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _no_saved_value(cell: _Cell) -> str:
+    return (f"holds the formula ={cell.formula} but no saved result; open the workbook in "
+            "Excel or LibreOffice and save it (so the result is stored), or type the number")
+
+
+def _number(cell: _Cell, where: str) -> float | Problem | None:
+    """A cell's number, None if blank, or the Problem with it."""
+    if cell.formula is not None and cell.value is None:
+        return Problem(where, _no_saved_value(cell))
+    value = cell.value
+    if cell.blank:
+        return None
+    if cell.error:
+        return Problem(where, f"{_quote(value)} is an Excel error, not a number")
+    if isinstance(value, bool):
+        return Problem(where, f"{_quote(value)} is not a number")
+    if isinstance(value, (int, float)):
+        try:
+            number = float(value)
+        except OverflowError:
+            number = math.inf
+        if not math.isfinite(number):
+            return Problem(where, f"{_quote(value)} is not a finite number")
+        return number
+    if isinstance(value, str):
+        text = value.strip().replace("\u2212", "-")
+        if _NUMBER_TEXT.fullmatch(text):
+            return float(text)
+        return Problem(where, f"{_quote(value)} is not a number")
+    if isinstance(value, (dt.date, dt.time, dt.timedelta)):
+        return Problem(where, f"{_quote(value)} is a date or a time, not a number")
+    return Problem(where, f"{_quote(value)} is not a number")
+
+
+def _norm(text: str) -> str:
+    """Header text compared: lower case, single spaces, no trailing colon or dot."""
+    return " ".join(text.lower().split()).strip(" :.,;")
+
+
+# -- reading: units in headers ---------------------------------------------------------
+
+_LENGTH_UNITS = {"ft": FOOT, "feet": FOOT, "foot": FOOT, "'": FOOT, "m": 1.0, "meter": 1.0,
+                 "meters": 1.0, "metre": 1.0, "metres": 1.0, "cm": 0.01, "mm": 0.001,
+                 "in": 0.0254, "inch": 0.0254, "inches": 0.0254}
+_ANGLE_UNITS = {"deg": math.pi / 180.0, "degree": math.pi / 180.0, "degrees": math.pi / 180.0,
+                "°": math.pi / 180.0, "rad": 1.0, "radian": 1.0, "radians": 1.0}
+_ROLL_UNITS = {"roll #": 2.0 * math.pi, "roll#": 2.0 * math.pi, "rolls": 2.0 * math.pi,
+               "roll": 2.0 * math.pi, "roll number": 2.0 * math.pi,
+               "roll numbers": 2.0 * math.pi, "rev": 2.0 * math.pi, "revs": 2.0 * math.pi,
+               "revolutions": 2.0 * math.pi, "turns": 2.0 * math.pi, **_ANGLE_UNITS}
+_SPEED_UNITS = {"ft/s": FOOT, "fps": FOOT, "m/s": 1.0}
+_RATE_UNITS = {"deg/s": math.pi / 180.0, "°/s": math.pi / 180.0, "rad/s": 1.0}
+_UNITS_OF: dict[str, dict[str, float]] = {
+    "length": _LENGTH_UNITS, "roll": _ROLL_UNITS, "angle": _ANGLE_UNITS,
+    "speed": _SPEED_UNITS, "rate": _RATE_UNITS}
+_ALL_UNITS = {u for table in _UNITS_OF.values() for u in table}
+_UNIT_NAMES_SHOWN = {"length": "ft, m, cm, mm or in", "roll": "roll #, rolls, deg or rad",
+                     "angle": "deg or rad", "speed": "ft/s or m/s", "rate": "deg/s or rad/s"}
+
+
+def _unit_factor(quantity: Quantity, unit: str) -> float | None:
+    """SI per unit for a header's or a Case row's unit text, None if not one of ``quantity``."""
+    return _UNITS_OF.get(quantity, {}).get(_norm(unit).replace("°s", "°/s"))
+
+
+def _split_header(text: str) -> tuple[str, str | None]:
+    """A header's name and unit: ``"Δs (ft)"`` -> (``"δs"``, ``"ft"``)."""
+    raw = " ".join(text.split())
+    found = re.fullmatch(r"(.*?)\s*[(\[]\s*([^)\]]*?)\s*[)\]]\s*", raw)
+    if found and found.group(1):
+        return _norm(found.group(1)), found.group(2)
+    parts = raw.rsplit(None, 1)
+    if len(parts) == 2 and _norm(parts[1]) in _ALL_UNITS:
+        return _norm(parts[0]), parts[1]
+    parts = raw.rsplit(",", 1)
+    if len(parts) == 2 and _norm(parts[1]) in _ALL_UNITS:
+        return _norm(parts[0]), parts[1].strip()
+    return _norm(raw), None
+
+
+# -- reading: the template table -------------------------------------------------------
+
+Field = Literal["ds", "x", "y", "roll", "yaw"]
+_FIELD_QUANTITY: dict[str, Quantity] = {"ds": "length", "x": "length", "y": "length",
+                                        "roll": "roll", "yaw": "angle"}
+_FIELD_NAMES = {"ds": "Δs", "x": "x", "y": "y", "roll": "roll", "yaw": "yaw"}
+_FIELD_WORDS: dict[str, Field] = {
+    "δs": "ds", "ds": "ds", "distance": "ds", "delta s": "ds", "deltas": "ds", "arc": "ds",
+    "segment": "ds", "x": "x", "longitudinal": "x", "y": "y", "lateral": "y", "θ": "roll",
+    "roll": "roll", "theta": "roll", "ψ": "yaw", "yaw": "yaw", "psi": "yaw", "heading": "yaw"}
+_DERIVED_WORDS = {"#", "no", "point", "pt", "template", "t", "time", "δt", "dt", "delta t",
+                  "ṡ", "speed", "velocity", "v", "α", "alpha", "path angle", "κ", "kappa",
+                  "rate", "rates", "model", "note", "notes", "comment", "comments", "remarks"}
+_DERIVED_TOKENS = {"rate", "speed", "velocity", "time", "model", "δt", "dt", "α", "alpha",
+                   "ṡ", "κ"}
+
+
+def _classify(name: str) -> Field | Literal["derived"] | None:
+    """Which template input a header names, "derived" for Table 1's other columns."""
+    if name in _FIELD_WORDS:
+        return _FIELD_WORDS[name]
+    if name in _DERIVED_WORDS or "/dt" in name or "/ dt" in name:
+        return "derived"
+    tokens = [t for t in re.split(r"[\s_,;/]+", name) if t]
+    if any(t in _DERIVED_TOKENS or (t.startswith("d") and "/" in t) for t in tokens):
+        return "derived"
+    fields = {_FIELD_WORDS[t] for t in tokens if t in _FIELD_WORDS}
+    if len(fields) == 1:
+        return fields.pop()
+    return None
+
+
+@dataclass
+class _Table:
+    """The templates of one sheet as read: values in the header's units."""
+
+    sheet: str
+    header_row: int
+    lead: Literal["ds", "x"]
+    columns: dict[str, int]
+    units: dict[str, tuple[str, float, bool]]  # field -> (label, SI per unit, assumed)
+    rows: list[tuple[int, dict[str, float]]] = field(default_factory=list)
+    problems: list[Problem] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    covered: set[tuple[int, str]] = field(default_factory=set)
+
+    def cell(self, index: int, name: str) -> str:
+        """``Sheet!C7`` of template ``index``'s ``name`` column."""
+        number = self.rows[index][0]
+        column = self.columns.get(name)
+        letter = get_column_letter(column + 1) if column is not None else "A"
+        return f"{self.sheet}!{letter}{number}"
+
+    def described(self) -> str:
+        parts = []
+        for name in (self.lead, "y", "roll", "yaw"):
+            if name in self.units:
+                label, _, assumed = self.units[name]
+                parts.append(f"{_FIELD_NAMES[name]} ({label}{', assumed' if assumed else ''})")
+        return ", ".join(parts)
+
+
+def _header_fields(row: Sequence[_Cell]) -> dict[int, tuple[str, str | None, Any]]:
+    """Column index -> (name, unit, what it is) for the text cells of a row."""
+    found: dict[int, tuple[str, str | None, Any]] = {}
+    for j, cell in enumerate(row):
+        if isinstance(cell.value, str) and cell.value.strip():
+            name, unit = _split_header(cell.value)
+            found[j] = (name, unit, _classify(name))
+    return found
+
+
+def _find_header(rows: Sequence[Sequence[_Cell]]) -> int | None:
+    """The index of the first row that names at least three of Δs/x, y, roll, yaw."""
+    for i, row in enumerate(rows[:HEADER_SCAN_ROWS]):
+        kinds = {what for _, _, what in _header_fields(row).values()}
+        kinds = {"lead" if k in ("ds", "x") else k for k in kinds}
+        if len(kinds & {"lead", "y", "roll", "yaw"}) >= 3:
+            return i
+    return None
+
+
+def _is_total(row: Sequence[_Cell], columns: dict[str, int]) -> bool:
+    """Whether a row is Table 1's Σ row (or a total or sum row): the first cell that
+    holds anything says so, and the row lacks a y, roll or yaw."""
+    first = next((c for c in row if not c.blank), None)
+    if first is None or not isinstance(first.value, str) or \
+            _TOTAL_TEXT.match(_norm(first.value)) is None:
+        return False
+    return any(j >= len(row) or row[j].blank for name, j in columns.items()
+               if name in ("y", "roll", "yaw"))
+
+
+def _read_table(sheet: str, rows: Sequence[Sequence[_Cell]], header: int,
+                system: UnitSystem, prefer: str | None = None,
+                required: str | None = None) -> _Table:
+    """The templates under the header row ``header`` (an index into ``rows``).
+
+    ``system`` gives the units of headers without one. The templates give Δs
+    and y or x and y: as ``required`` says (a case's path_input), else as
+    ``prefer`` says if the sheet has that column, else Δs if there is one.
+    """
+    heads = _header_fields(rows[header])
+    problems: list[Problem] = []
+    notes: list[str] = []
+    chosen: dict[str, int] = {}
+    units: dict[str, tuple[str, float, bool]] = {}
+    number = header + 1
+    for j, (_, unit, what) in sorted(heads.items()):
+        where = f"{sheet}!{get_column_letter(j + 1)}{number}"
+        if what is None or what == "derived":
+            continue
+        if what in chosen:
+            notes.append(f"{where}: a second {_FIELD_NAMES[what]} column; the first "
+                         f"({sheet}!{get_column_letter(chosen[what] + 1)}{number}) is read")
+            continue
+        quantity = _FIELD_QUANTITY[what]
+        if unit is None or not unit.strip():
+            if quantity == "length":
+                units[what] = (system.label("length"), system.factor("length"), True)
+            else:
+                label = "roll #" if quantity == "roll" else "deg"
+                units[what] = (label, system.factor(quantity), True)
+        else:
+            factor = _unit_factor(quantity, unit)
+            if factor is None:
+                problems.append(Problem(where, f"the unit {_quote(unit)} is not one of "
+                                        f"{_UNIT_NAMES_SHOWN[quantity]}"))
+                factor = system.factor(quantity)
+            units[what] = (unit.strip(), factor, False)
+        chosen[what] = j
+    head_where = f"{sheet}!A{number}"
+    lead: Literal["ds", "x"]
+    if required in PATH_INPUTS:
+        lead = "x" if required == "xy" else "ds"
+        if lead not in chosen:
+            problems.append(Problem(head_where, f"the header row has no {_FIELD_NAMES[lead]} "
+                                    f"column, but the case gives {_FIELD_NAMES[lead]} and y "
+                                    f"(path_input {required})"))
+    elif prefer == "xy" and "x" in chosen:
+        lead = "x"
+    elif "ds" in chosen:
+        lead = "ds"
+        if "x" in chosen and prefer != "ds_y":
+            notes.append(f"{head_where}: both Δs and x columns; Δs and y are read "
+                         "(Table 1's form), x is ignored")
+    elif "x" in chosen:
+        lead = "x"
+    else:
+        lead = "ds"
+        problems.append(Problem(head_where, "the header row has no Δs (or x) column"))
+    for name in ("y", "roll", "yaw"):
+        if name not in chosen:
+            problems.append(Problem(head_where, f"the header row has no {_FIELD_NAMES[name]} "
+                                    "column"))
+    columns = {k: v for k, v in chosen.items() if k in (lead, "y", "roll", "yaw")}
+    missing = [k for k in (lead, "y", "roll", "yaw") if k not in columns]
+    table = _Table(sheet, number, lead, columns,
+                   {k: v for k, v in units.items() if k in columns}, problems=problems,
+                   notes=notes)
+    for i in range(header + 1, len(rows)):
+        row = rows[i]
+        if _is_total(row, columns):
+            break
+        cells = {name: row[j] if j < len(row) else _EMPTY for name, j in columns.items()}
+        if all(c.blank for c in cells.values()):
+            continue
+        index = len(table.rows)
+        values: dict[str, float] = {}
+        table.rows.append((i + 1, values))
+        table.covered.update((index, name) for name in missing)
+        for name, cell in cells.items():
+            where = table.cell(index, name)
+            got = _number(cell, where)
+            if isinstance(got, Problem):
+                problems.append(Problem(got.where, got.message, index, name))
+                table.covered.add((index, name))
+            elif got is not None:
+                values[name] = got
+            elif name == "ds" and index == 0:
+                values[name] = 0.0
+            else:
+                problems.append(Problem(where, f"is empty; template {index} needs "
+                                        f"{_FIELD_NAMES[lead]}, y, roll and yaw", index, name))
+                table.covered.add((index, name))
+    if not table.rows and columns:
+        problems.append(Problem(f"{sheet}!A{number + 1}", "no template rows under the header"))
+    _plausibility(table)
+    return table
+
+
+def _plausibility(table: _Table) -> None:
+    """Notes on numbers that look like another quantity than the header says."""
+    roll = [v["roll"] for _, v in table.rows if "roll" in v]
+    if roll and table.units.get("roll", ("", 0.0, False))[2] and max(map(abs, roll)) > 20:
+        table.notes.append(f"{table.sheet}: the roll column has no unit and reaches "
+                           f"{max(map(abs, roll)):g}; it is read in roll numbers (1 = 360°). If "
+                           "it is in degrees, write \"(deg)\" in its header")
+    ds = [v["ds"] for _, v in table.rows if "ds" in v]
+    if table.lead == "ds" and len(ds) >= 6 and all(
+            b > a for a, b in itertools.pairwise(ds[1:])):
+        table.notes.append(f"{table.sheet}: Δs grows from row to row; Δs is the distance "
+                           "from the previous template, not from the trip. Check the column")
+
+
+# -- reading: the Case sheet -----------------------------------------------------------
+
+
+@dataclass
+class _Params:
+    """The Case sheet as the parsed JSON of a .otm file, and where each key came from."""
+
+    found: bool = False
+    data: dict[str, Any] = field(default_factory=dict)
+    cells: dict[str, str] = field(default_factory=dict)
+    problems: list[Problem] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    covered: set[str] = field(default_factory=set)
+
+
+def _read_params(sheet: str, rows: Sequence[Sequence[_Cell]]) -> _Params:
+    params = _Params()
+    header = None
+    for i, row in enumerate(rows[:HEADER_SCAN_ROWS]):
+        names = [_norm(c.value) if isinstance(c.value, str) else "" for c in row]
+        if "key" in names and "value" in names:
+            header = i
+            key_col, value_col = names.index("key"), names.index("value")
+            unit_col = names.index("unit") if "unit" in names else None
+            break
+    if header is None:
+        params.problems.append(Problem(f"{sheet}!A1", "no header row with Key and Value "
+                                       f"columns in the first {HEADER_SCAN_ROWS} rows"))
+        return params
+    params.found = True
+    raw: dict[str, tuple[_Cell, str, str]] = {}
+    for i in range(header + 1, len(rows)):
+        row = rows[i]
+        key_cell = row[key_col] if key_col < len(row) else _EMPTY
+        if not isinstance(key_cell.value, str) or not key_cell.value.strip():
+            continue
+        key = key_cell.value.strip().lower()
+        where = f"{sheet}!{get_column_letter(value_col + 1)}{i + 1}"
+        if key in raw:
+            params.problems.append(Problem(where, f"{key}: given twice (also in "
+                                           f"{params.cells[key]})"))
+            continue
+        unit_cell = row[unit_col] if unit_col is not None and unit_col < len(row) else _EMPTY
+        unit = unit_cell.value.strip() if isinstance(unit_cell.value, str) else ""
+        raw[key] = (row[value_col] if value_col < len(row) else _EMPTY, where, unit)
+        params.cells[key] = where
+    units = raw["units"][0].value if "units" in raw else None
+    units = units.strip().lower() if isinstance(units, str) else units
+    system = unit_system(units if units in UNIT_NAMES else "us")
+    values: dict[str, object] = {"format": FORMAT, "version": VERSION}
+    for key, (cell, where, unit) in raw.items():
+        got = _param_value(key, cell, where, unit, system, params)
+        if got is not _OMIT:
+            values[key] = got
+    data = params.data
+    for key, value in values.items():
+        section, _, rest = key.partition(".")
+        if key == "uncertainty":
+            data["uncertainty"] = {**(value if isinstance(value, dict) else {}),
+                                   **data.get("uncertainty", {})}
+            if not isinstance(value, dict):
+                params.problems.append(Problem(params.cells[key], "uncertainty: must be a "
+                                               "JSON object {...}"))
+        elif section == "uncertainty" and rest:
+            data.setdefault("uncertainty", {})[rest] = value
+        elif key == "templates":
+            params.notes.append(f"{params.cells[key]}: templates: ignored; the templates are "
+                                f"on the {SHEET_TEMPLATES} sheet")
+        elif section in _SECTIONS and rest:
+            data.setdefault(section, {})[rest] = value
+        else:
+            data[key] = value
+    return params
+
+
+class _Omit:
+    """No value: the row is blank or could not be read (a problem says which)."""
+
+
+_OMIT = _Omit()
+
+
+def _param_value(key: str, cell: _Cell, where: str, unit: str, system: UnitSystem,
+                 params: _Params) -> object:
+    """A Case row's value as a .otm file would hold it, in the case's units."""
+    if cell.formula is not None and cell.value is None:
+        params.problems.append(Problem(where, f"{key}: {_no_saved_value(cell)}"))
+        params.covered.add(key)
+        return _OMIT
+    if cell.blank:
+        return _OMIT
+    value = cell.value
+    if cell.error:
+        params.problems.append(Problem(where, f"{key}: {_quote(value)} is an Excel error"))
+        params.covered.add(key)
+        return _OMIT
+    if isinstance(value, (dt.date, dt.time, dt.timedelta)):
+        value = value.isoformat() if not isinstance(value, dt.timedelta) else str(value)
+    spec = _param(key)
+    if spec is None:
+        return value
+    if spec.kind == "number":
+        if isinstance(value, str) and _NUMBER_TEXT.fullmatch(value.strip().replace("−", "-")):
+            value = float(value.strip().replace("−", "-"))
+        if unit and spec.quantity != "none" and _norm(unit) != _norm(
+                system.label(spec.quantity)):
+            factor = _unit_factor(spec.quantity, unit)
+            if factor is None:
+                params.problems.append(Problem(
+                    where, f"{key}: the unit {_quote(unit)} is not one of "
+                    f"{_UNIT_NAMES_SHOWN[spec.quantity]}; write the value in "
+                    f"{system.label(spec.quantity)}, the case's units"))
+                params.covered.add(key)
+                return _OMIT
+            if isinstance(value, (int, float)) and not isinstance(value, bool) and \
+                    factor != system.factor(spec.quantity):
+                value = value * factor / system.factor(spec.quantity)
+        return value
+    if spec.kind == "flag":
+        if isinstance(value, str) and _norm(value) in ("true", "yes", "false", "no"):
+            return _norm(value) in ("true", "yes")
+        return value
+    if spec.kind == "choice":
+        return _norm(value) if isinstance(value, str) else value
+    if spec.kind == "json":
+        try:
+            return json.loads(value) if isinstance(value, str) else value
+        except json.JSONDecodeError as exc:
+            params.problems.append(Problem(where, f"{key}: not valid JSON ({exc.msg}, "
+                                           f"character {exc.pos + 1})"))
+            params.covered.add(key)
+            return _OMIT
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))
+    return value if isinstance(value, str) else str(value)
+
+
+# -- reading: public -------------------------------------------------------------------
+
+
+def read_workbook(path: str | os.PathLike[str]) -> tuple[Case, list[str]]:
+    """A case and notes about it from a workbook OTM wrote (or one laid out like it).
+
+    The case parameters come from the Case sheet's Key and Value columns (in
+    the case's units, or the unit its Unit column gives), the templates from
+    the Templates sheet (read like :func:`read_templates`). Raises CaseError
+    with every problem, each naming its sheet and cell; a workbook without a
+    Case sheet is refused (its templates can be imported into an open case).
+    """
+    source = str(path)
+    book = _open(path)
+    try:
+        return _read_case_book(book, source)
+    finally:
+        book.close()
+
+
+def _read_case_book(book: _Book, source: str) -> tuple[Case, list[str]]:
+    case_sheet = book.find(SHEET_CASE)
+    if case_sheet is None:
+        raise CaseError([_no_case_sheet(book)], source)
+    params = _read_params(case_sheet, book.rows(case_sheet))
+    data = params.data
+    units = data.get("units")
+    system = unit_system(units if units in UNIT_NAMES else "us")
+    path_input = data.get("path_input")
+    prefer = path_input if path_input in PATH_INPUTS else None
+    table: _Table | None = None
+    problems = list(params.problems)
+    sheet = book.find(SHEET_TEMPLATES)
+    if sheet is None:
+        problems.append(Problem(SHEET_TEMPLATES, f"the sheet is missing; an OTM workbook has "
+                                f"the sheets {SHEET_CASE} and {SHEET_TEMPLATES}"))
+    else:
+        rows = book.rows(sheet)
+        header = _find_header(rows)
+        if header is None:
+            problems.append(Problem(f"{sheet}!A1", _no_header_message()))
+        else:
+            table = _read_table(sheet, rows, header, system, required=prefer)
+            problems += table.problems
+    data["templates"] = _file_templates(table, system) if table is not None else []
+    if "path_input" not in data and table is not None:
+        data["path_input"] = "xy" if table.lead == "x" else "ds_y"
+    case: Case | None = None
+    warns: list[str] = []
+    if not params.found:
+        raise CaseError(sorted(problems, key=_reading_order), source)
+    try:
+        case, warns = case_from_dict(data, source)
+    except CaseError as exc:
+        problems += [_at_cell(p, params, table) for p in exc.problems
+                     if not _covered(p, params, table)]
+    if problems or case is None:
+        raise CaseError(sorted(problems, key=_reading_order), source)
+    notes = [_note_at_cell(w, params) for w in warns] + params.notes
+    if table is not None:
+        notes += table.notes
+    return case, notes
+
+
+def _reading_order(p: Problem) -> tuple[int, int, int]:
+    """Sort key: the Case sheet first, then Templates; row by row, column by column."""
+    sheet, _, cell = p.where.partition("!")
+    found = re.fullmatch(r"([A-Z]+)([0-9]+)", cell)
+    if found is None:
+        return (0 if sheet == SHEET_CASE else 1), 0, 0
+    return ((0 if sheet == SHEET_CASE else 1), int(found.group(2)),
+            column_index_from_string(found.group(1)))
+
+
+def _file_templates(table: _Table, system: UnitSystem) -> list[dict[str, float]]:
+    """The table's rows as a .otm file's templates: numbers in the case's units.
+
+    A number passes unchanged where the header's unit is the case's, so the
+    case read back is exactly the case written.
+    """
+    out = []
+    for _, values in table.rows:
+        row = {}
+        for name, value in values.items():
+            quantity = _FIELD_QUANTITY[name]
+            factor = table.units[name][1]
+            case_factor = system.factor(quantity)
+            row[name] = value if factor == case_factor else value * factor / case_factor
+        out.append(row)
+    return out
+
+
+def _covered(p: Problem, params: _Params, table: _Table | None) -> bool:
+    """Whether a problem of the case reader repeats one this module reported."""
+    if p.where in params.covered:
+        return True
+    if table is None:
+        return p.where == "templates" or p.where.startswith("template ")
+    return p.row is not None and p.field is not None and (p.row, p.field) in table.covered
+
+
+def _at_cell(p: Problem, params: _Params, table: _Table | None) -> Problem:
+    """A problem of the case reader, placed at its sheet and cell."""
+    if table is not None and p.row is not None and 0 <= p.row < len(table.rows):
+        return Problem(table.cell(p.row, p.field or table.lead), str(p), p.row, p.field)
+    if p.where in params.cells:
+        return Problem(params.cells[p.where], str(p), p.row, p.field)
+    if p.where == "templates" and table is not None:
+        return Problem(f"{table.sheet}!A{table.header_row}", str(p))
+    section = p.where.split(".")[0]
+    for key, where in params.cells.items():
+        if key.split(".")[0] == section and section in _SECTIONS:
+            return Problem(where, str(p), p.row, p.field)
+    return Problem(SHEET_CASE, str(p), p.row, p.field)
+
+
+def _note_at_cell(note: str, params: _Params) -> str:
+    key = note.split(": ", 1)[0]
+    return f"{params.cells[key]}: {note}" if key in params.cells else f"{SHEET_CASE}: {note}"
+
+
+def _no_header_message() -> str:
+    return (f"no header row with Δs (or x), y, roll and yaw columns in the first "
+            f"{HEADER_SCAN_ROWS} rows")
+
+
+def _no_case_sheet(book: _Book) -> Problem:
+    for name in book.names:
+        if _find_header(book.rows(name, HEADER_SCAN_ROWS, strict=False)) is not None:
+            return Problem(SHEET_CASE, "the case parameters are missing: this workbook has "
+                           f"no {SHEET_CASE} sheet, only templates (sheet {name}). Open a "
+                           "case and use Import, which takes the templates only")
+    return Problem(SHEET_CASE, "the case parameters are missing: this workbook has no "
+                   f"{SHEET_CASE} sheet and no sheet with templates (a header row naming Δs "
+                   f"or x, y, roll and yaw); its sheets: {', '.join(book.names) or 'none'}")
+
+
+def read_templates(path: str | os.PathLike[str],
+                   units: str = "us") -> tuple[tuple[Template, ...], str, list[str]]:
+    """The templates of a sheet laid out like Table 1, for an open case.
+
+    Returns the templates (SI and radians), the path input they give
+    (``"ds_y"`` for Δs and y, ``"xy"`` for x and y) and notes saying what
+    was read: which sheet and rows, the units used (``units``, the open
+    case's, where a header gives none) and anything that looks wrong. The
+    sheet named Templates is read if there is one, else the first sheet
+    with a Table-1 header row. Cells that cannot be read raise CaseError
+    naming every one; a template that breaks the model (|Δy| > Δs) is only a
+    note, since the case it goes into shows that beside the cell.
+    """
+    source = str(path)
+    system = unit_system(units if units in UNIT_NAMES else "us")
+    book = _open(path)
+    try:
+        prefer = None
+        case_sheet = book.find(SHEET_CASE)
+        if case_sheet is not None:
+            hints = _read_params(case_sheet, book.rows(case_sheet, strict=False)).data
+            if hints.get("units") in UNIT_NAMES:
+                system = unit_system(hints["units"])
+            if hints.get("path_input") in PATH_INPUTS:
+                prefer = hints["path_input"]
+        named = book.find(SHEET_TEMPLATES)
+        order = ([named] if named else []) + [n for n in book.names if n != named]
+        for name in order:
+            if _find_header(book.rows(name, HEADER_SCAN_ROWS, strict=False)) is not None:
+                rows = book.rows(name)
+                header = _find_header(rows)
+                assert header is not None
+                table = _read_table(name, rows, header, system, prefer=prefer)
+                break
+        else:
+            raise CaseError([Problem(order[0] if order else "file", _no_header_message() +
+                                     f" of any sheet ({', '.join(book.names)})")], source)
+    finally:
+        book.close()
+    if table.problems:
+        raise CaseError(table.problems, source)
+    templates = tuple(_template(table, values) for _, values in table.rows)
+    path_input = "xy" if table.lead == "x" else "ds_y"
+    first, last = table.rows[0][0], table.rows[-1][0]
+    notes = [f"{table.sheet}: {len(templates)} templates from rows {first}–{last}: "
+             f"{table.described()}", *table.notes]
+    notes += _model_notes(templates, path_input, system, table)
+    return templates, path_input, notes
+
+
+def _template(table: _Table, values: dict[str, float]) -> Template:
+    def si(name: str) -> float:
+        return values[name] * table.units[name][1]
+
+    lead = si(table.lead)
+    return Template(y=si("y"), roll=si("roll"), yaw=si("yaw"),
+                    ds=lead if table.lead == "ds" else None,
+                    x=lead if table.lead == "x" else None)
+
+
+def _model_notes(templates: tuple[Template, ...], path_input: str, system: UnitSystem,
+                 table: _Table) -> list[str]:
+    """The model's objections to the templates alone, as notes at their cells."""
+    stand_in = Case(vehicle=Vehicle(drag_factor=1.0, cg_height=1.0), templates=templates,
+                    occupant=Occupant(chi=0.0, rho=0.0, phi=0.0), slide=Slide(1.0, 1.0),
+                    rest=Rest(0.0, 0.0), units=system.name, path_input=path_input)
+    notes = []
+    for p in validate(stand_in):
+        if p.row is not None and 0 <= p.row < len(table.rows):
+            notes.append(f"{table.cell(p.row, p.field or table.lead)}: {p}")
+        elif p.where.startswith("template"):
+            notes.append(f"{table.sheet}: {p}")
+    return notes
+
+
+__all__ = ["HEADER_ROW", "MAX_ROWS", "PROGRAM", "SHEET_CASE", "SHEET_CURVES",
+           "SHEET_SOLUTIONS", "SHEET_TEMPLATES", "case_items", "curve_samples",
+           "input_format", "number_format", "program_version", "read_templates",
+           "read_workbook", "save_workbook", "workbook_bytes", "write_workbook"]
