@@ -18,7 +18,7 @@ from core import Case, CaseError, read_case, save_case, solve
 from core.casefile import read_example
 
 EXIT_USER_ERROR = 2
-COMMANDS = ("solve", "convert", "report")
+COMMANDS = ("solve", "convert", "report", "uncertainty")
 
 
 class UsageError(Exception):
@@ -88,7 +88,32 @@ def _parser() -> argparse.ArgumentParser:
                           help="the PDF to write")
     report_p.add_argument("--paper", choices=("letter", "a4"), default="letter",
                           help="page size (default: letter)")
+    unc_p = sub.add_parser("uncertainty", help="Monte Carlo over the case's uncertainty block",
+                           description="Draw N variants of the case from its uncertainty "
+                           "block, solve each, and print the clusters of ejection solutions "
+                           "with their probability and 5/50/95 percent values.")
+    unc_p.add_argument("case", nargs="?", metavar="CASE", help="a .otm or .xlsx case")
+    unc_p.add_argument("--example", action="store_true", help="use the bundled paper case")
+    unc_p.add_argument("--draws", type=int, default=2000, metavar="N",
+                       help="number of draws (default 2000)")
+    unc_p.add_argument("--seed", type=int, default=None, metavar="S",
+                       help="seed for reproducible draws (default: a new one, printed)")
+    unc_p.add_argument("--json", action="store_true",
+                       help="print one JSON object, SI units in the key names")
     return parser
+
+
+def run_uncertainty(args: argparse.Namespace) -> int:
+    """``otm uncertainty``: the Monte Carlo clusters as text or JSON."""
+    from core.uncertainty import run_cli
+
+    case = load(args.case, args.example)
+    if args.draws < 1:
+        raise UsageError("--draws must be at least 1")
+    if args.seed is not None and args.seed < 0:
+        raise UsageError("--seed must not be negative")
+    sys.stdout.write(run_cli(case, args.draws, args.seed, args.json))
+    return 0
 
 
 def run_convert(args: argparse.Namespace) -> int:
@@ -161,6 +186,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return run_convert(args)
         if args.command == "report":
             return run_report(args)
+        if args.command == "uncertainty":
+            return run_uncertainty(args)
         parser.print_help()
         return EXIT_USER_ERROR
     except CaseError as exc:

@@ -103,7 +103,8 @@ def test_example_vehicle_occupant_slide_rest(case: Case) -> None:
     assert case.rest.x == pytest.approx(325.0 * FOOT)
     assert case.rest.y == pytest.approx(-34.0 * FOOT)
     assert case.rest.tolerance == pytest.approx(2.0 * FOOT)
-    assert case.uncertainty is None
+    assert case.uncertainty is not None
+    assert case.uncertainty["vehicle.cg_height"] == {"dist": "normal", "sd": 0.25}
     assert validate(case) == []
 
 
@@ -273,7 +274,7 @@ def test_written_file_shape(case: Case) -> None:
     assert data == case_to_dict(case)
     assert (data["format"], data["version"]) == ("otm-case", 1)
     assert list(data) == ["format", "version", "title", "units", "vehicle", "path_input",
-                          "templates", "occupant", "slide", "rest"]
+                          "templates", "occupant", "slide", "rest", "uncertainty"]
     # One template a line, as Table 1 reads.
     template_lines = [line for line in text.splitlines() if line.strip().startswith('{"ds"')]
     assert len(template_lines) == 17

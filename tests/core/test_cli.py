@@ -378,3 +378,34 @@ def test_solve_does_not_import_qt() -> None:
     assert result.returncode == 0, result.stderr
     assert json.loads(result.stdout)["solutions"]
     assert result.stderr.strip() == "QT:"
+
+
+def test_uncertainty_command_is_reproducible_and_names_the_clusters(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["uncertainty", "--example", "--draws", "300", "--seed", "7", "--json"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert main(["uncertainty", "--example", "--draws", "300", "--seed", "7", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == first
+    assert first["draws"] == 300
+    assert first["seed"] == 7
+    top = sorted(first["clusters"], key=lambda c: -c["probability"])[:2]
+    rolls = sorted(abs(c["roll_number"]["median"]) for c in top)
+    assert rolls == [pytest.approx(1.95, abs=0.05), pytest.approx(3.65, abs=0.05)]
+    assert main(["uncertainty", "--example", "--draws", "200", "--seed", "7"]) == 0
+    text = capsys.readouterr().out
+    assert "longitudinal-only" in text
+    assert "ejection speed (mph)" in text
+
+
+def test_uncertainty_without_a_block_is_a_user_error(tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    from core.casefile import read_example
+
+    case = dataclasses.replace(read_example()[0], uncertainty=None)
+    path = tmp_path / "plain.otm"
+    save_case(case, path)
+    assert main(["uncertainty", str(path), "--draws", "10"]) == 2
+    err = capsys.readouterr().err
+    assert "uncertainty" in err
+    assert "Traceback" not in err
+    assert main(["uncertainty", "--example", "--draws", "0"]) == 2

@@ -106,9 +106,7 @@ def test_nan_in_a_template_row_names_row_and_column() -> None:
 
 
 def test_nan_in_the_uncertainty_block() -> None:
-    text = EXAMPLE_TEXT.replace(
-        '"rest": {', '"uncertainty": {"vehicle.cg_height": {"dist": "normal", "sd": NaN}},\n'
-        '  "rest": {')
+    text = EXAMPLE_TEXT.replace('"sd": 0.25', '"sd": NaN')
     assert text != EXAMPLE_TEXT
     assert only(text_problems(text)).where == "uncertainty"
 

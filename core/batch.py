@@ -1,0 +1,801 @@
+"""Many variants of one case, evaluated and solved at once (for core.uncertainty).
+
+A :class:`CaseBatch` holds ``size`` variants ("draws") of one case: every
+number the model reads is an array over draws (and over templates). A
+:class:`BatchModel` evaluates the chain of Eqs 1–38 for any (draw, ejection
+time) pairs in one vectorised pass, exactly as :class:`core.ejection.EjectionModel`
+does for one case: the same template times (Eq 5 inverted), path angles,
+Hermite spline of the path with the same knots (Eqs 6–9), piecewise-linear
+roll, yaw and rates, κ (Eq 10), and the functions of core.occupant and
+core.flight (Eqs 11–38), which broadcast over per-draw parameters.
+
+:func:`solve_batch` finds every draw's solutions as :func:`core.solve` does
+(model.md, Solutions), without sampling every draw at 1 ms:
+
+1. each draw's admissible windows, exactly (θ(t) is piecewise linear);
+2. screening passes over solve's own sample grid (≤ 1 ms, plus each window's
+   ends a hair inside): every 64th sample, then every 16th and every 4th
+   only within the intervals the pass before kept (:data:`COARSE_STRIDES`);
+3. the screen: between two samples a and b the miss D can come within the
+   tolerance only if ½(D_a + D_b − c) ≤ tolerance, where c bounds how far
+   the ends of the point-of-rest segment S(t) move in between (D is
+   1-Lipschitz in them); c is taken as :data:`CHORD_SAFETY` = 2 × the
+   largest chord of the two ends over the interval and its neighbours
+   (the tests find no missed solution yet at half that);
+4. solve's grid in full over the stretches the last pass keeps (one sample
+   more either side), solve's local-minimum rule on it and the same bracket
+   zoom (:func:`core.refine.find_minima`, all draws' brackets together) for
+   the minima whose bracket may reach the tolerance.
+
+A draw's solutions are therefore solve's own (the same samples, the same
+brackets, the same refinement) wherever the screen keeps every interval in
+which D comes within the tolerance; the tests check this against
+:func:`core.solve` draw by draw.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import cast
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .case import Case, Rest, Slide, Template
+from .ejection import EjectionStates
+from .flight import flight, slide_energy, throw
+from .occupant import (
+    angular_velocity,
+    attitude,
+    ejection_roll_angle,
+    occupant_velocity,
+    radial_speed,
+    relative_roll,
+    seat_offset,
+)
+from .refine import find_minima
+from .solutions import _EDGE, MAX_STEP, TIME_TOLERANCE, miss
+from .units import G
+from .vehicle import _GAUSS_NODES, _GAUSS_WEIGHTS, _KNOT_SPACING
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+
+COARSE_STRIDES = (64, 16, 4)
+"""The screening passes sample every 64th point of solve's grid (about 64 ms),
+then every 16th and every 4th where the pass before keeps an interval."""
+
+CHORD_SAFETY = 2.0
+"""The screen's bound on how far the POR segment's ends move between two
+samples, as a multiple of the largest chord nearby (module docstring, 3)."""
+
+DRAW_FIELDS = ("drag_factor", "cg_height", "initial_roll_rate", "initial_yaw_rate", "chi",
+               "rho", "phi", "chi_dot", "gamma", "mu_min", "mu_max", "rest_x", "rest_y",
+               "tolerance")
+"""The per-draw numbers of a :class:`CaseBatch`, each of shape (size,)."""
+
+TEMPLATE_FIELDS = ("lead", "y", "roll", "yaw")
+"""The per-draw template numbers, each of shape (size, templates)."""
+
+
+def _f(value: ArrayLike) -> float:
+    """An array passed where core.occupant, core.flight or core.solutions
+    annotate a float: those functions are elementwise and broadcast."""
+    return cast(float, value)
+
+
+@dataclass(frozen=True, eq=False)
+class CaseBatch:
+    """``size`` variants of one case, every number the model reads an array [SI, rad].
+
+    Per draw, shape (size,): vehicle ``drag_factor`` [-], ``cg_height`` [m],
+    ``initial_roll_rate``, ``initial_yaw_rate`` [rad/s]; occupant ``chi``,
+    ``rho`` [m], ``phi`` [rad], ``chi_dot`` [m/s], ``gamma`` [m]; slide
+    ``mu_min``, ``mu_max`` [-]; point of rest ``rest_x``, ``rest_y`` and
+    ``tolerance`` [m]. Per draw and template, shape (size, templates): ``lead``
+    (Δs for ``path_input`` "ds_y", x for "xy") [m], ``y`` [m], ``roll`` and
+    ``yaw`` [rad]. ``base`` gives everything shared: path input and model,
+    whether κ is applied, the portal, title, units, vehicle outline.
+    """
+
+    base: Case
+    drag_factor: FloatArray
+    cg_height: FloatArray
+    initial_roll_rate: FloatArray
+    initial_yaw_rate: FloatArray
+    chi: FloatArray
+    rho: FloatArray
+    phi: FloatArray
+    chi_dot: FloatArray
+    gamma: FloatArray
+    mu_min: FloatArray
+    mu_max: FloatArray
+    rest_x: FloatArray
+    rest_y: FloatArray
+    tolerance: FloatArray
+    lead: FloatArray
+    y: FloatArray
+    roll: FloatArray
+    yaw: FloatArray
+
+    @property
+    def size(self) -> int:
+        """Number of draws."""
+        return int(self.drag_factor.shape[0])
+
+    @staticmethod
+    def case_values(case: Case) -> dict[str, FloatArray | float]:
+        """The numbers of ``case`` by field name (templates as 1-D arrays)."""
+        v, o = case.vehicle, case.occupant
+        lead = [tp.x if case.path_input == "xy" else tp.ds for tp in case.templates]
+        return {
+            "drag_factor": v.drag_factor, "cg_height": v.cg_height,
+            "initial_roll_rate": v.initial_roll_rate, "initial_yaw_rate": v.initial_yaw_rate,
+            "chi": o.chi, "rho": o.rho, "phi": o.phi, "chi_dot": o.chi_dot, "gamma": o.gamma,
+            "mu_min": case.slide.mu_min, "mu_max": case.slide.mu_max,
+            "rest_x": case.rest.x, "rest_y": case.rest.y, "tolerance": case.rest.tolerance,
+            "lead": np.array([np.nan if x is None else x for x in lead], dtype=float),
+            "y": np.array([tp.y for tp in case.templates], dtype=float),
+            "roll": np.array([tp.roll for tp in case.templates], dtype=float),
+            "yaw": np.array([tp.yaw for tp in case.templates], dtype=float),
+        }
+
+    @classmethod
+    def repeat(cls, case: Case, size: int) -> CaseBatch:
+        """``size`` identical copies of ``case``."""
+        values = cls.case_values(case)
+        arrays = {name: np.array(np.broadcast_to(value, (size, *np.shape(value))), dtype=float)
+                  for name, value in values.items()}
+        return cls(base=case, **arrays)
+
+    @classmethod
+    def stack(cls, cases: Sequence[Case]) -> CaseBatch:
+        """The batch of ``cases``, which must share path input and model, κ
+        switch, portal and number of templates (the first gives ``base``)."""
+        first = cases[0]
+        for c in cases[1:]:
+            if (c.path_input, c.vehicle.path_model, c.vehicle.scale_roll_rate,
+                    c.occupant.portal, len(c.templates)) != (
+                    first.path_input, first.vehicle.path_model, first.vehicle.scale_roll_rate,
+                    first.occupant.portal, len(first.templates)):
+                raise ValueError("the cases of a batch must share path input, path model, "
+                                 "roll-rate scaling, portal and template count")
+        rows = [cls.case_values(c) for c in cases]
+        arrays = {name: np.array([r[name] for r in rows], dtype=float) for name in rows[0]}
+        return cls(base=first, **arrays)
+
+    def replace(self, **arrays: FloatArray) -> CaseBatch:
+        """A copy with some arrays replaced."""
+        return dataclasses.replace(self, **arrays)  # type: ignore[arg-type]
+
+    def take(self, index: ArrayLike | slice) -> CaseBatch:
+        """The draws at ``index`` (an index array or a slice of draws)."""
+        idx = index if isinstance(index, slice) else np.asarray(index)
+        fields = {name: getattr(self, name)[idx] for name in (*DRAW_FIELDS, *TEMPLATE_FIELDS)}
+        return dataclasses.replace(self, **fields)
+
+    def case(self, i: int) -> Case:
+        """Draw ``i`` as a :class:`~core.case.Case` (with no uncertainty block)."""
+        b = self.base
+        xy = b.path_input == "xy"
+
+        def f(name: str) -> float:
+            return float(getattr(self, name)[i])
+
+        templates = tuple(
+            Template(y=float(self.y[i, j]), roll=float(self.roll[i, j]),
+                     yaw=float(self.yaw[i, j]),
+                     ds=None if xy else float(self.lead[i, j]),
+                     x=float(self.lead[i, j]) if xy else None)
+            for j in range(self.lead.shape[1]))
+        vehicle = dataclasses.replace(
+            b.vehicle, drag_factor=f("drag_factor"), cg_height=f("cg_height"),
+            initial_roll_rate=f("initial_roll_rate"), initial_yaw_rate=f("initial_yaw_rate"))
+        occupant = dataclasses.replace(b.occupant, chi=f("chi"), rho=f("rho"), phi=f("phi"),
+                                       chi_dot=f("chi_dot"), gamma=f("gamma"))
+        return dataclasses.replace(
+            b, vehicle=vehicle, templates=templates, occupant=occupant,
+            slide=Slide(mu_min=f("mu_min"), mu_max=f("mu_max")),
+            rest=Rest(x=f("rest_x"), y=f("rest_y"), tolerance=f("tolerance")), uncertainty=None)
+
+    def problems(self) -> dict[str, BoolArray]:
+        """Which draws break which rule of :func:`core.case.validate`.
+
+        Keys name the field ("vehicle.drag_factor", "template 3, y", ...);
+        values mark the draws that break it. Only the rules a draw can break
+        by its numbers are checked.
+        """
+        out: dict[str, BoolArray] = {}
+
+        def rule(where: str, bad: BoolArray) -> None:
+            if bad.any():
+                out[where] = out[where] | bad if where in out else bad
+
+        for name in (*DRAW_FIELDS, *TEMPLATE_FIELDS):
+            value = getattr(self, name)
+            finite = np.isfinite(value) if value.ndim == 1 else np.isfinite(value).all(axis=1)
+            where = _where(name)
+            if name == "lead":
+                where = "templates.x" if self.base.path_input == "xy" else "templates.ds"
+            rule(where, ~finite)
+        rule("vehicle.drag_factor", ~(self.drag_factor > 0))
+        rule("vehicle.cg_height", ~(self.cg_height > 0))
+        rule("occupant.rho", ~(self.rho >= 0))
+        rule("occupant.gamma", ~(self.gamma > 0))
+        rule("slide.mu_min", ~(self.mu_min > 0) | ~(self.mu_min <= self.mu_max))
+        rule("slide.mu_max", ~(self.mu_max > 0))
+        rule("rest.tolerance", ~(self.tolerance > 0))
+        dy = np.abs(np.diff(self.y, axis=1))
+        for j in range(1, self.lead.shape[1]):
+            if self.base.path_input == "xy":
+                apart = np.hypot(self.lead[:, j] - self.lead[:, j - 1], dy[:, j - 1]) > 0.0
+                rule(f"template {j}, x", ~apart)
+            else:
+                rule(f"template {j}, ds", ~(self.lead[:, j] > 0))
+                rule(f"template {j}, y", ~(dy[:, j - 1] <= self.lead[:, j] * (1 + 1e-12)))
+        if self.base.path_input == "ds_y":
+            rule("template 0, ds", ~(self.lead[:, 0] == 0))
+        return out
+
+
+def _where(name: str) -> str:
+    section = {"drag_factor": "vehicle", "cg_height": "vehicle", "initial_roll_rate": "vehicle",
+               "initial_yaw_rate": "vehicle", "mu_min": "slide", "mu_max": "slide"}
+    if name in ("rest_x", "rest_y", "tolerance"):
+        return f"rest.{name.removeprefix('rest_')}"
+    if name in TEMPLATE_FIELDS:
+        return f"templates.{name}"
+    return f"{section.get(name, 'occupant')}.{name}"
+
+
+def _ragged(counts: IntArray) -> tuple[IntArray, IntArray]:
+    """For groups of ``counts`` items: each item's group and rank within it."""
+    counts = np.asarray(counts, dtype=np.intp)
+    owner = np.repeat(np.arange(counts.size), counts)
+    starts = np.cumsum(counts) - counts
+    return owner, np.arange(owner.size) - starts[owner]
+
+
+class BatchModel:
+    """A :class:`CaseBatch` made ready to evaluate ejections of any draw at any time.
+
+    Arrays over draws and templates, as :class:`core.vehicle.VehicleMotion`
+    has them for one case: ``t`` template times [s], ``s`` arc length [m],
+    ``x``/``y`` template positions [m], ``alpha`` path angles [rad],
+    ``roll_rate``/``yaw_rate`` backward-difference rates before κ [rad/s];
+    per draw ``trip_speed`` [m/s], ``roll_time`` [s], ``kappa``,
+    ``roll_direction``.
+    """
+
+    def __init__(self, batch: CaseBatch) -> None:
+        self.batch = batch
+        b = batch.base
+        self.portal = b.occupant.portal
+        self.path_model = b.vehicle.path_model
+        self.size = batch.size
+        m, n = batch.lead.shape
+        self.templates = n
+        mu = batch.drag_factor
+        y = batch.y
+        dy = np.diff(y, axis=1)
+        if b.path_input == "xy":
+            x = batch.lead
+            ds = np.concatenate([np.zeros((m, 1)), np.hypot(np.diff(x, axis=1), dy)], axis=1)
+            alpha = np.unwrap(np.arctan2(dy, np.diff(x, axis=1)), axis=1)
+        else:
+            ds = batch.lead
+            alpha = np.arcsin(np.clip(dy / ds[:, 1:], -1.0, 1.0))
+            x = np.concatenate([np.zeros((m, 1)), np.cumsum(ds[:, 1:] * np.cos(alpha), axis=1)],
+                               axis=1)
+        self.x, self.y, self.ds = x, y, ds
+        self.alpha = np.concatenate([alpha[:, :1], alpha], axis=1)
+        self.s = np.cumsum(ds, axis=1)
+        self.roll_distance = self.s[:, -1]
+        self.trip_speed = np.sqrt(2.0 * mu * G * self.roll_distance)  # Eq. (1)
+        self.roll_time = self.trip_speed / (mu * G)  # Eq. (3)
+        a = mu[:, None] * G
+        v0 = self.trip_speed[:, None]
+        t = (v0 - np.sqrt(np.maximum(v0**2 - 2.0 * a * self.s, 0.0))) / a  # Eq. (5) inverted
+        t[:, -1] = self.roll_time
+        self.t = t
+        self.roll, self.yaw = batch.roll, batch.yaw
+        dt = np.diff(t, axis=1)
+        self.roll_rate = np.concatenate([batch.initial_roll_rate[:, None],
+                                         np.diff(self.roll, axis=1) / dt], axis=1)
+        self.yaw_rate = np.concatenate([batch.initial_yaw_rate[:, None],
+                                        np.diff(self.yaw, axis=1) / dt], axis=1)
+        integral = np.sum(0.5 * (self.roll_rate[:, 1:] + self.roll_rate[:, :-1]) * dt, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            kappa = np.where(integral == 0.0, 1.0,
+                             (self.roll[:, -1] - self.roll[:, 0]) / integral)  # Eq. (10)
+        self.kappa_eq10 = kappa
+        self.kappa = kappa if b.vehicle.scale_roll_rate else np.ones(m)
+        self.roll_direction = np.where(self.roll[:, -1] >= self.roll[:, 0], 1.0, -1.0)
+        self._dt = dt
+        self._inv_dt = 1.0 / dt
+        table = np.stack([self.alpha, self.roll, self.yaw, self.kappa[:, None] * self.roll_rate,
+                          self.yaw_rate], axis=-1)
+        slope = np.diff(table, axis=1)
+        # Per template interval (draw-major, flattened): what evaluating a time needs.
+        cols = [t[:, :-1], self._inv_dt, dt, *np.moveaxis(table[:, :-1], -1, 0),
+                *np.moveaxis(slope, -1, 0)]
+        if self.path_model == "polyline":
+            cols += [self.s[:, :-1], x[:, :-1], y[:, :-1], self.alpha[:, 1:]]
+        else:
+            self._build_spline()
+            cols += [self._knot_count, self._knot_offset]
+        self._interval = np.stack([np.ravel(c) for c in cols], axis=0)
+        # Inner template times of all draws in one sorted array (locate()).
+        self._span = float(np.max(self.roll_time)) * 2.0 + 1.0
+        inner = np.arange(m)[:, None] * self._span + t[:, 1:-1]
+        self._inner_keys = np.ravel(inner)
+
+    # Locating times among each draw's templates ----------------------------
+    def locate(self, draw: IntArray, t: FloatArray) -> IntArray:
+        """Template interval k of each (draw, time): t_k ≤ t < t_k+1, clamped
+        to the first and last interval as VehicleMotion.locate does.
+
+        One search over every draw's inner template times, keyed by
+        draw·span + t (resolution about 3e-11 s for 10,000 draws; at a
+        template time both neighbouring pieces agree, the model is continuous).
+        """
+        tt = np.minimum(np.maximum(t, 0.0), self.roll_time[draw])
+        keys = draw * self._span + tt
+        inner = self.templates - 2
+        return np.searchsorted(self._inner_keys, keys, side="right") - draw * inner
+
+    def _build_spline(self) -> None:
+        """The Hermite spline of Eqs 8–9 with VehicleMotion's knots, every draw's
+        knot intervals one after another (ragged)."""
+        m, n = self.size, self.templates
+        counts = np.maximum(1, np.ceil(self._dt / _KNOT_SPACING).astype(np.intp))  # (m, n-1)
+        per_interval = np.ravel(counts)
+        totals = counts.sum(axis=1)
+        base = np.cumsum(totals) - totals  # each draw's first knot interval
+        self._knot_count = counts.astype(float)
+        self._knot_offset = (base[:, None] + np.cumsum(counts, axis=1) - counts).astype(float)
+
+        def spread(values: FloatArray) -> FloatArray:
+            """Per template interval -> per knot interval."""
+            return np.repeat(np.ravel(values), per_interval)
+
+        step = _ragged(per_interval)[1]
+        t0, inv, a0, a1 = (spread(v) for v in (self.t[:, :-1], self._inv_dt,
+                                               self.alpha[:, :-1], self.alpha[:, 1:]))
+        lo = t0 + step * spread(self._dt / counts)  # knot times, as VehicleMotion's
+        # α(t) = α_k + (t − t_k)/Δt_k·(α_k+1 − α_k) at each knot (model.md, Vehicle 4).
+        alpha = a0 + (lo - t0) * inv * (a1 - a0)
+        ca, sa = np.cos(alpha), np.sin(alpha)
+        decel = np.repeat(self.batch.drag_factor * G, totals)
+        speed = np.repeat(self.trip_speed, totals) - decel * lo  # Eq. (4)
+        # Over a knot interval [lo, lo + h], with τ = t − lo, the path angle is
+        # α(lo) + cτ and the speed ṡ(lo) − μgτ (Eqs 4, 6–9), so
+        #   ∫ẋ dt = cos α(lo)·(ṡ(lo)·I_c − μg·J_c) − sin α(lo)·(ṡ(lo)·I_s − μg·J_s),
+        #   ∫ẏ dt = sin α(lo)·(ṡ(lo)·I_c − μg·J_c) + cos α(lo)·(ṡ(lo)·I_s − μg·J_s),
+        # I = ∫₀ʰ (cos cτ, sin cτ) dτ, J = ∫₀ʰ τ(cos cτ, sin cτ) dτ by VehicleMotion's
+        # 8-point Gauss–Legendre rule; c and h are the same in every knot interval
+        # of a template interval, so the rule runs once per template interval.
+        rate = self._inv_dt * np.diff(self.alpha, axis=1)  # c = dα/dt [rad/s]
+        h = 0.5 * self._dt / counts
+        tau = h[..., None] * (1.0 + _GAUSS_NODES)
+        wc, ws = np.cos(rate[..., None] * tau), np.sin(rate[..., None] * tau)
+        weights = h[..., None] * _GAUSS_WEIGHTS
+        ic, is_, jc, js = (spread(np.sum(weights * f, axis=-1))
+                           for f in (wc, ws, tau * wc, tau * ws))
+        along = speed * ic - decel * jc
+        across = speed * is_ - decel * js
+        dx = ca * along - sa * across  # Eq. (8), per knot interval
+        dy = sa * along + ca * across  # Eq. (9), per knot interval
+        # Knot positions: the running sum within each draw, in VehicleMotion's order.
+        draw = np.repeat(np.arange(m), totals)
+        j = np.arange(draw.size) - base[draw]
+        rows = np.arange(m)
+        ends = []
+        for start, delta in ((self.x[:, 0], dx), (self.y[:, 0], dy)):
+            pad = np.zeros((m, int(totals.max()) + 1))
+            pad[draw, j + 1] = delta
+            run = np.cumsum(pad, axis=1)
+            ends.append((start[draw] + run[draw, j], start + run[rows, totals]))
+        (x_lo, x_end), (y_lo, y_end) = ends
+        # The last knot of each draw is its roll time, in the last template interval.
+        k = n - 2
+        frac = (self.roll_time - self.t[:, k]) * self._inv_dt[:, k]
+        alpha_end = self.alpha[:, k] + frac * (self.alpha[:, k + 1] - self.alpha[:, k])
+        speed_end = self.trip_speed - self.batch.drag_factor * G * self.roll_time
+        last = j == totals[draw] - 1
+        after = np.minimum(np.arange(draw.size) + 1, draw.size - 1)
+
+        def next_knot(values: FloatArray, end: FloatArray) -> FloatArray:
+            return np.where(last, end[draw], values[after])
+
+        hi = next_knot(lo, self.roll_time)
+        vx, vy = speed * ca, speed * sa  # Eqs. (6), (7)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            self._coef = np.column_stack([
+                *_hermite(hi - lo, x_lo, next_knot(x_lo, x_end), vx,
+                          next_knot(vx, speed_end * np.cos(alpha_end))),
+                *_hermite(hi - lo, y_lo, next_knot(y_lo, y_end), vy,
+                          next_knot(vy, speed_end * np.sin(alpha_end)))])
+
+    # The chain ------------------------------------------------------------
+    def vehicle_state(self, draw: IntArray, t: FloatArray) -> tuple[FloatArray, ...]:
+        """x, y, ẋ, ẏ, ṡ, s, θ, ψ, κθ̇, ψ̇ of each (draw, time) pair (1-D arrays)."""
+        k = self.locate(draw, t)
+        row = draw * (self.templates - 1) + k
+        iv = self._interval
+        tk, inv_dt, dt = iv[0].take(row), iv[1].take(row), iv[2].take(row)
+        frac = (t - tk) * inv_dt
+        alpha, roll, yaw, roll_rate, yaw_rate = (
+            iv[3 + j].take(row) + frac * iv[8 + j].take(row) for j in range(5))
+        mu = self.batch.drag_factor.take(draw)
+        v0 = self.trip_speed.take(draw)
+        speed = v0 - mu * G * t  # Eq. (4)
+        distance = v0 * t - 0.5 * mu * G * t**2  # Eq. (5)
+        if self.path_model == "polyline":
+            s_k, x_k, y_k, alpha = (iv[13 + j].take(row) for j in range(4))
+            along = distance - s_k
+            ca, sa = np.cos(alpha), np.sin(alpha)
+            x, y = x_k + along * ca, y_k + along * sa
+        else:
+            ca, sa = np.cos(alpha), np.sin(alpha)
+            count, offset = iv[13].take(row), iv[14].take(row)
+            j = np.minimum(np.floor(frac * count), count - 1.0)
+            g = (offset + j).astype(np.intp)
+            d = (frac - j / count) * dt
+            c = self._coef[g]
+            x = ((c[:, 0] * d + c[:, 1]) * d + c[:, 2]) * d + c[:, 3]
+            y = ((c[:, 4] * d + c[:, 5]) * d + c[:, 6]) * d + c[:, 7]
+        return (x, y, speed * ca, speed * sa, speed, distance,  # Eqs. (6), (7)
+                roll, yaw, roll_rate, yaw_rate)
+
+    def roll_angle(self, draw: IntArray, t: FloatArray) -> FloatArray:
+        """θ [rad] of each (draw, time), piecewise linear through the templates."""
+        k = self.locate(draw, t)
+        row = draw * (self.templates - 1) + k
+        iv = self._interval
+        return iv[4].take(row) + (t - iv[0].take(row)) * iv[1].take(row) * iv[9].take(row)
+
+    def admissible(self, draw: IntArray, t: FloatArray) -> BoolArray:
+        """Where an ejection can happen (model.md, Ejection 4), per (draw, time)."""
+        roll = self.roll_angle(draw, t)
+        delta = ejection_roll_angle(relative_roll(roll, _f(self.roll_direction.take(draw))),
+                                    self.portal)
+        z = self.batch.cg_height.take(draw) + self.batch.rho.take(draw) * np.sin(
+            roll + self.batch.phi.take(draw))
+        return np.asarray((delta > 0.0) & (z > 0.0))
+
+    def states(self, draw: ArrayLike, t: ArrayLike) -> EjectionStates:
+        """Ejections of draws ``draw`` at times ``t`` [s] (arrays of one shape),
+        as :meth:`core.ejection.EjectionModel.states` gives them for one case."""
+        t = np.asarray(t, dtype=float)
+        shape = t.shape
+        t = t.ravel()
+        draw = np.broadcast_to(np.asarray(draw, dtype=np.intp), shape).ravel()
+        bt = self.batch
+        x_v, y_v, vx_v, vy_v, speed, distance, roll, yaw, roll_rate, yaw_rate = (
+            self.vehicle_state(draw, t))
+        chi, rho, phi = bt.chi.take(draw), bt.rho.take(draw), bt.phi.take(draw)
+        delta = ejection_roll_angle(relative_roll(roll, _f(self.roll_direction.take(draw))),
+                                    self.portal)
+        rho_dot = radial_speed(delta, roll_rate, _f(rho), _f(bt.gamma.take(draw)))
+        att = attitude(roll, yaw, _f(phi))
+        seat = seat_offset(_f(chi), _f(rho), att)
+        omega = angular_velocity(roll_rate, att, yaw_rate)
+        vx, vy, vz = occupant_velocity((vx_v, vy_v), seat, omega, att,
+                                       _f(bt.chi_dot.take(draw)), rho_dot)
+        ez = bt.cg_height.take(draw) + seat[2]  # Eq. (33)
+        ok = (delta > 0.0) & (ez > 0.0)
+        nan = np.where(ok, 1.0, np.nan)
+        ex, ey = (x_v + seat[0]) * nan, (y_v + seat[1]) * nan  # Eq. (33)
+        vx, vy, vz, ez = vx * nan, vy * nan, vz * nan, ez * nan
+        h_max, vz_land, t_air = flight(ez, vz)
+        dx, dy = throw(vx, vy, t_air)
+        vh = np.hypot(vx, vy)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            inv = np.where(vh > 0.0, 1.0 / vh, 0.0)
+        ux = np.where(vh > 0.0, vx * inv, nan)
+        uy = vy * inv
+        states = EjectionStates(
+            t=t, vehicle_x=x_v, vehicle_y=y_v, vehicle_distance=distance,
+            vehicle_speed=speed, roll=roll, yaw=yaw, roll_rate=roll_rate, yaw_rate=yaw_rate,
+            delta_roll=delta, radial_speed=rho_dot, eject_x=ex, eject_y=ey, eject_z=ez,
+            vx=vx, vy=vy, vz=vz, admissible=np.asarray(ok), max_height=h_max, vz_land=vz_land,
+            air_time=t_air, land_x=ex + dx, land_y=ey + dy,
+            slide_energy=slide_energy(vh, vz_land), ux=ux, uy=uy)
+        if len(shape) == 1:
+            return states
+        return EjectionStates(**{f.name: np.asarray(getattr(states, f.name)).reshape(shape)
+                                 for f in dataclasses.fields(EjectionStates)})
+
+    def miss(self, draw: IntArray, states: EjectionStates) -> tuple[FloatArray, FloatArray]:
+        """D [m] and μ* [-] of each state against its draw's point of rest
+        (core.solutions.miss); D is NaN where no ejection is admissible."""
+        bt = self.batch
+        d, mu_star, _ = miss(states, _f(bt.rest_x.take(draw)), _f(bt.rest_y.take(draw)),
+                             _f(bt.mu_min.take(draw)), _f(bt.mu_max.take(draw)))
+        return np.where(states.admissible, d, np.nan), mu_star
+
+    # Admissible windows and the sample grid -------------------------------
+    def windows(self) -> Windows:
+        """Every draw's admissible intervals of ejection time [s], found as
+        :func:`core.solutions.admissible_windows` finds them for one case:
+        cut the roll where θ(t) crosses a critical angle (Eqs 27–28, and the
+        seat meeting the ground), keep the admissible pieces, join neighbours.
+        """
+        m, n = self.size, self.templates
+        bt = self.batch
+        relative = [135.0, 0.0] if self.portal == "leading" else [0.0, 180.0, 315.0]
+        critical = self.roll_direction[:, None] * np.radians(relative)[None, :]
+        cut = bt.rho > bt.cg_height
+        ratio = np.where(cut, bt.cg_height / np.where(cut, bt.rho, 1.0), 0.0)
+        a = np.arcsin(ratio)
+        critical = np.column_stack([critical, np.where(cut, np.pi + a - bt.phi, np.nan),
+                                    np.where(cut, 2.0 * np.pi - a - bt.phi, np.nan)])
+        ta, tb = self.t[:, :-1], self.t[:, 1:]
+        ra, rb = self.roll[:, :-1], self.roll[:, 1:]
+        lo, hi = np.minimum(ra, rb), np.maximum(ra, rb)
+        two_pi = 2 * np.pi
+        first = np.min(np.floor((lo.min(axis=1) - np.nanmax(critical, axis=1)) / two_pi))
+        last = np.max(np.ceil((hi.max(axis=1) - np.nanmin(critical, axis=1)) / two_pi))
+        turns = np.arange(first, last + 1)
+        angles = (critical[:, :, None] + two_pi * turns[None, None, :]).reshape(m, -1)
+        crossing = ((angles[:, :, None] > lo[:, None, :])
+                    & (angles[:, :, None] < hi[:, None, :]))
+        dd, aa, kk = np.nonzero(crossing)
+        times = ta[dd, kk] + (angles[dd, aa] - ra[dd, kk]) / (rb[dd, kk] - ra[dd, kk]) * (
+            tb[dd, kk] - ta[dd, kk])
+        counts = np.bincount(dd, minlength=m)
+        rank = _ragged(counts)[1]
+        end = self.roll_time
+        width = 2 + n + int(counts.max(initial=0))
+        cuts = np.full((m, width), np.inf)
+        cuts[:, 0] = 0.0
+        cuts[:, 1] = end
+        cuts[:, 2:2 + n] = np.clip(self.t, 0.0, end[:, None])
+        cuts[dd, 2 + n + rank] = np.clip(times, 0.0, end[dd])
+        cuts.sort(axis=1)
+        cuts[:, 1:][cuts[:, 1:] == cuts[:, :-1]] = np.inf
+        cuts.sort(axis=1)
+        ca, cb = cuts[:, :-1], cuts[:, 1:]
+        valid = np.isfinite(cb)
+        mids = np.where(valid, 0.5 * (ca + np.where(valid, cb, 0.0)), 0.0)
+        rows = np.broadcast_to(np.arange(m)[:, None], mids.shape)
+        inside = self.admissible(rows.ravel(), mids.ravel()).reshape(mids.shape)
+        with np.errstate(invalid="ignore"):
+            ok = valid & inside & ~(cb - ca <= 4 * _EDGE)
+        padded = np.zeros((m, ok.shape[1] + 2), dtype=np.int8)
+        padded[:, 1:-1] = ok
+        change = np.diff(padded, axis=1)
+        sd, sj = np.nonzero(change == 1)
+        ed, ej = np.nonzero(change == -1)
+        return Windows(self, sd.astype(np.intp), cuts[sd, sj], cuts[ed, ej])
+
+    # Solutions ----------------------------------------------------------
+    def _sample(self, win: Windows, w: IntArray, q: IntArray
+                ) -> tuple[IntArray, FloatArray, FloatArray, tuple[FloatArray, ...]]:
+        """Draw, time [s], D [m] and the POR segment's ends [m] at grid
+        positions ``q`` of windows ``w``."""
+        d = win.draw[w]
+        t = win.time(w, q)
+        st = self.states(d, t)
+        D, _ = self.miss(d, st)
+        pmin = st.rest(self.batch.mu_min.take(d))
+        pmax = st.rest(self.batch.mu_max.take(d))
+        return d, t, D, (*pmin, *pmax)
+
+    def _screen(self, d: IntArray, D: FloatArray, ends: tuple[FloatArray, ...],
+                run: IntArray) -> BoolArray:
+        """Which intervals between neighbouring samples of one run may hold a
+        time with D ≤ tolerance: ½(D_a + D_b − c) ≤ tol, c = CHORD_SAFETY × the
+        largest chord of the segment's ends in the interval and its
+        neighbours (D is 1-Lipschitz in the ends' positions). NaN is kept."""
+        valid = run[1:] == run[:-1]
+        chord = np.maximum(np.hypot(np.diff(ends[0]), np.diff(ends[1])),
+                           np.hypot(np.diff(ends[2]), np.diff(ends[3])))
+        chord = np.where(valid, chord, 0.0)
+        near = chord.copy()
+        near[1:] = np.maximum(near[1:], chord[:-1])
+        near[:-1] = np.maximum(near[:-1], chord[1:])
+        with np.errstate(invalid="ignore"):
+            bound = 0.5 * (D[:-1] + D[1:] - CHORD_SAFETY * near)
+            return valid & ~(bound > self.batch.tolerance.take(d[:-1]))
+
+    def solutions(self, strides: Sequence[int] = COARSE_STRIDES) -> BatchSolutions:
+        """Every draw's solutions: the local minima of D(t) with D ≤ tolerance,
+        as :func:`core.solve` finds them (see the module's docstring).
+
+        strides : the screening passes, coarse to fine, in samples of solve's
+        grid (e.g. (32, 8): every 32nd sample, then every 8th where kept);
+        solve's grid itself follows where the last pass keeps an interval.
+        """
+        bt = self.batch
+        win = self.windows()
+        stride = strides[0]
+        inner = np.maximum(win.length - 2, 0)
+        counts = 2 + -(-inner // stride)
+        w, r = _ragged(counts)
+        q = np.where(r == 0, 0, np.where(r == counts[w] - 1, win.length[w] - 1,
+                                         1 + (r - 1) * stride))
+        run = w
+        evaluated = 0
+        for level in range(len(strides)):
+            d, t, D, ends = self._sample(win, w, q)
+            evaluated += t.size
+            keep = self._screen(d, D, ends, run)
+            if level == len(strides) - 1:
+                break
+            # The kept intervals at the next stride; neighbours share their end.
+            finer = strides[level + 1]
+            i = np.flatnonzero(keep)
+            new_run = np.ones(i.size, dtype=bool)
+            new_run[1:] = i[1:] != i[:-1] + 1
+            run_end = np.ones(i.size, dtype=np.intp)
+            run_end[:-1] = new_run[1:]
+            qa, qb = q[i], q[i + 1]
+            inside = -(-(qb - qa) // finer)
+            owner, rr = _ragged(inside + run_end)
+            q = np.where(rr < inside[owner], qa[owner] + finer * rr, qb[owner])
+            w = w[i][owner]
+            run = (np.cumsum(new_run) - 1)[owner]
+        # Solve's grid over each kept stretch, one sample more either side.
+        flags = np.zeros(keep.size + 2, dtype=np.int8)
+        flags[1:-1] = keep
+        change = np.diff(flags)
+        first = np.flatnonzero(change == 1)
+        last = np.flatnonzero(change == -1)  # one past the last kept interval = its end sample
+        sw = w[first]
+        q_first, q_last = q[first], q[last]
+        lo = np.maximum(q_first - 1, 0)
+        hi = np.minimum(q_last + 1, win.length[sw] - 1)
+        s_id, rank = _ragged(hi - lo + 1)
+        fw = sw[s_id]
+        fq = lo[s_id] + rank
+        context = (((fq == lo[s_id]) & (lo[s_id] < q_first[s_id]) & (fq != 0))
+                   | ((fq == hi[s_id]) & (hi[s_id] > q_last[s_id])
+                      & (fq != win.length[fw] - 1)))
+        fd, ft, fD, fends = self._sample(win, fw, fq)
+        key = np.where(np.isfinite(fD), s_id, -1)
+        prev_same = np.zeros(key.size, dtype=bool)
+        prev_same[1:] = (key[1:] == key[:-1]) & (key[1:] >= 0)
+        next_same = np.zeros(key.size, dtype=bool)
+        next_same[:-1] = prev_same[1:]
+        d_prev = np.concatenate([[np.inf], fD[:-1]])
+        d_next = np.concatenate([fD[1:], [np.inf]])
+        with np.errstate(invalid="ignore"):
+            is_min = (prev_same & next_same & (fD <= d_prev) & (fD <= d_next)
+                      & ((fD < d_prev) | (fD < d_next)))
+            start = (key >= 0) & ~prev_same & ~context
+            stop = (key >= 0) & ~next_same & ~context
+            edge = ((start & (~next_same | (fD < d_next))) | (stop & (~prev_same | (fD < d_prev))))
+            edge &= fD <= bt.tolerance.take(fd)
+            # Refine only the minima whose bracket may reach the tolerance.
+            reach = self._screen(fd, fD, fends, key)
+            is_min[1:-1] &= reach[:-1] | reach[1:]
+        idx = np.flatnonzero(is_min)
+        md = fd[idx]
+
+        def d_at(x: FloatArray) -> FloatArray:
+            draws = np.broadcast_to(md[:, None], x.shape)
+            value, _ = self.miss(draws, self.states(draws, x))
+            return np.where(np.isfinite(value), value, np.inf)
+
+        found, value = find_minima(d_at, ft[idx - 1], ft[idx + 1], TIME_TOLERANCE)
+        times = np.where(value <= fD[idx], found, ft[idx])
+        cd = np.concatenate([md, fd[edge]])
+        ct = np.concatenate([times, ft[edge]])
+        order = np.lexsort((ct, cd))
+        cd, ct = cd[order], ct[order]
+        cs = self.states(cd, ct)
+        cD, cmu = self.miss(cd, cs)
+        with np.errstate(invalid="ignore"):
+            good = cs.admissible & (cD <= bt.tolerance.take(cd))
+        sel = np.flatnonzero(good)
+        picked = EjectionStates(**{f.name: getattr(cs, f.name)[sel]
+                                   for f in dataclasses.fields(EjectionStates)})
+        return BatchSolutions(draw=cd[sel], states=picked, miss=cD[sel], mu_slide=cmu[sel],
+                              size=self.size, coarse_samples=evaluated,
+                              fine_samples=int(ft.size), minima=int(idx.size))
+
+
+def _hermite(h: FloatArray, y0: FloatArray, y1: FloatArray, m0: FloatArray,
+             m1: FloatArray) -> tuple[FloatArray, ...]:
+    """Cubic Hermite pieces of width h from (y0, slope m0) to (y1, slope m1):
+    (c3, c2, c1, c0) in powers of (t − t0), as core.vehicle.hermite_coefficients."""
+    dy = y1 - y0
+    c2 = (3.0 * dy / h - 2.0 * m0 - m1) / h
+    c3 = (m0 + m1 - 2.0 * dy / h) / (h * h)
+    return c3, c2, m0, y0
+
+
+class Windows:
+    """Admissible windows of all draws: ``draw``, ``start``, ``end`` [s], sorted
+    by draw and time; and each window's part of solve's sample grid.
+
+    Solve samples every draw at t_j = j·T/(n − 1), n = ⌈T/1 ms⌉ + 1 (the same
+    numbers as numpy's linspace), plus each window's ends a hair inside. A
+    window's grid is its first end (position 0), the grid points j_lo…j_hi
+    inside it (positions 1…), and its last end (position ``length`` − 1).
+    """
+
+    def __init__(self, model: BatchModel, draw: IntArray, start: FloatArray,
+                 end: FloatArray) -> None:
+        self.draw, self.start, self.end = draw, start, end
+        roll_time = model.roll_time
+        self.points = np.ceil(roll_time / MAX_STEP).astype(np.intp) + 1
+        self.step = roll_time / (self.points - 1)
+        self._roll_time = roll_time
+        lo_t, hi_t = start + _EDGE, end - _EDGE
+        step = self.step[draw]
+        j = np.ceil(lo_t / step).astype(np.intp)
+        j = np.where(self._grid(draw, j - 1) >= lo_t, j - 1, j)
+        self.j_lo = np.where(self._grid(draw, j) < lo_t, j + 1, j)
+        j = np.floor(hi_t / step).astype(np.intp)
+        j = np.where(self._grid(draw, j + 1) <= hi_t, j + 1, j)
+        self.j_hi = np.where(self._grid(draw, j) > hi_t, j - 1, j)
+        self.length = 2 + np.maximum(self.j_hi - self.j_lo + 1, 0)
+
+    def _grid(self, draw: IntArray, j: IntArray) -> FloatArray:
+        """Solve's grid point j of each draw [s] (the last one is exactly T)."""
+        return np.where(j >= self.points[draw] - 1, self._roll_time[draw],
+                        j.astype(float) * self.step[draw])
+
+    def time(self, window: IntArray, position: IntArray) -> FloatArray:
+        """The time [s] at ``position`` of window ``window``'s grid."""
+        grid = self._grid(self.draw[window], self.j_lo[window] + position - 1)
+        return np.where(position == 0, self.start[window] + _EDGE,
+                        np.where(position == self.length[window] - 1,
+                                 self.end[window] - _EDGE, grid))
+
+    def of_draw(self, i: int) -> list[tuple[float, float]]:
+        """Draw ``i``'s windows as (start, end) pairs [s]."""
+        sel = self.draw == i
+        return list(zip(self.start[sel].tolist(), self.end[sel].tolist(), strict=True))
+
+
+@dataclass(frozen=True, eq=False)
+class BatchSolutions:
+    """The solutions of every draw of a batch, sorted by draw and time.
+
+    ``draw`` is each solution's draw; ``states`` the ejection at its time
+    (:class:`core.ejection.EjectionStates`, SI); ``miss`` D [m]; ``mu_slide``
+    μ* [-] (NaN where the occupant does not slide). ``size`` is the number
+    of draws; the counts of samples and refined minima show the work done.
+    """
+
+    draw: IntArray
+    states: EjectionStates
+    miss: FloatArray
+    mu_slide: FloatArray
+    size: int
+    coarse_samples: int = 0
+    fine_samples: int = 0
+    minima: int = 0
+
+    @property
+    def t(self) -> FloatArray:
+        """Ejection time [s]."""
+        return self.states.t
+
+    @property
+    def roll_number(self) -> FloatArray:
+        """Roll number at ejection, signed like θ."""
+        return self.states.roll / (2.0 * np.pi)
+
+    @property
+    def slide_distance(self) -> FloatArray:
+        """Slide at μ* [m] (0 where the occupant does not slide), Eq. (38)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(np.isfinite(self.mu_slide), self.states.slide_energy / self.mu_slide,
+                            0.0)
+
+    def of_draw(self, i: int) -> FloatArray:
+        """The ejection times [s] of draw ``i``'s solutions."""
+        return self.t[self.draw == i]
+
+
+def solve_batch(batch: CaseBatch, strides: Sequence[int] = COARSE_STRIDES) -> BatchSolutions:
+    """Every draw's solutions (:meth:`BatchModel.solutions`)."""
+    return BatchModel(batch).solutions(strides)
