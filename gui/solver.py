@@ -37,6 +37,8 @@ class Solver(QObject):
         self._done.connect(self._on_done)
         self.background = False
         """Always solve on the worker thread (tests and slow machines)."""
+        self.frame_budget = FRAME
+        """Typical solve time [s] above which solves move to the worker thread."""
 
     @property
     def busy(self) -> bool:
@@ -45,7 +47,7 @@ class Solver(QObject):
 
     def request(self, case: Case) -> None:
         """Solve ``case`` now, or as soon as the running solve ends."""
-        if not self.background and not self._busy and self._typical <= FRAME:
+        if not self.background and not self._busy and self._typical <= self.frame_budget:
             start = time.perf_counter()
             outcome = _solve(case)
             self._measure(time.perf_counter() - start)

@@ -101,6 +101,7 @@ class TrajectoryPanel(QWidget):
         self.selection = selection
         self.ejection: Ejection | None = None
         self._system: UnitSystem = display_units(document)
+        self._label_unit = ""
 
         self.title = QLabel()
         self.title.setObjectName("trajectoryTitle")
@@ -300,10 +301,12 @@ class TrajectoryPanel(QWidget):
         """What does not depend on the ejection: the path, templates and the POR."""
         result = self.document.result
         unit = self._system.label("length")
-        self.top.setLabel("bottom", f"x along the road ({unit})")
-        self.top.setLabel("left", f"y, left ({unit})")
-        self.side.setLabel("bottom", f"horizontal distance from the ejection ({unit})")
-        self.side.setLabel("left", f"height ({unit})")
+        if unit != self._label_unit:  # a new axis label lays the whole plot out again
+            self._label_unit = unit
+            self.top.setLabel("bottom", f"x along the road ({unit})")
+            self.top.setLabel("left", f"y, left ({unit})")
+            self.side.setLabel("bottom", f"horizontal distance from the ejection ({unit})")
+            self.side.setLabel("left", f"height ({unit})")
         if result is None:
             for item in (self.path_item, self.templates_item, self.actual_rest_item,
                          self.tolerance_item, self.outline_items["trip"],
@@ -335,7 +338,8 @@ class TrajectoryPanel(QWidget):
             self.template_labels.append(label)
         for i, label in enumerate(self.template_labels):
             if i < len(points):
-                label.setText(str(points[i]))
+                if label.toPlainText() != str(points[i]):
+                    label.setText(str(points[i]))
                 label.setPos(float(xs[i]), float(ys[i]))
                 label.show()
             else:

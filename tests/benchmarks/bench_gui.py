@@ -32,6 +32,7 @@ from core.edit import set_template_values
 from core.units import FOOT
 import pyqtgraph as pg
 doc = window.document
+doc.solver.frame_budget = float("inf")  # measure the edit with its solve, every time
 model = window.templates.model
 views = window.plots.findChildren(pg.GraphicsView) + window.trajectory.findChildren(pg.GraphicsView)
 plots, whole = [], []
