@@ -38,6 +38,11 @@ def set_field(case: Case, path: str, value: Any) -> Case:
     if "." not in path:
         if path == "path_input":
             return with_path_input(case, value)
+        if path == "units" and case.uncertainty and value != case.units:
+            from .uncertainty import convert_block
+
+            return dataclasses.replace(case, units=value, uncertainty=convert_block(
+                case.uncertainty, case.units, value))
         return dataclasses.replace(case, **{path: value})
     section, name = path.split(".", 1)
     if section not in SECTIONS:

@@ -69,7 +69,7 @@ from numpy.typing import NDArray
 from .batch import DRAW_FIELDS, TEMPLATE_FIELDS, BatchSolutions, CaseBatch, solve_batch
 from .case import Case, CaseError, Problem, check
 from .result import Band, Candidate, Result, Solution
-from .units import Quantity, UnitSystem, unit_system
+from .units import Quantity, UnitSystem, tidy, unit_system
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -664,13 +664,21 @@ def _summarise(sol: BatchSolutions, draws: int, direction: float, portal: str
 
 def run_uncertainty(case: Case, draws: int, seed: int | None = None, *,
                     block: Mapping[str, Any] | None = None,
-                    workers: int | None = None) -> UncertaintyResult:
+                    workers: int | None = None, progress: Progress | None = None,
+                    cancel: CancelEvent | None = None) -> UncertaintyResult:
     """Monte Carlo over the case's uncertainty block (or ``block``), ``draws`` cases.
 
     Pure and reproducible: the same case, block, draws and seed give the
     same result. With ``seed`` None a seed is drawn and recorded in the
     result. Raises CaseError for a case or block with problems, ValueError
     for fewer than one draw or a negative seed.
+
+    For a caller on another thread (the application's Monte Carlo panel):
+    ``progress(done_draws, total_draws)`` is called on the calling thread
+    once the draws are drawn and after every solved chunk of them;
+    ``cancel`` (e.g. a :class:`threading.Event`) is looked at before the
+    draws and between chunks, and once set the run stops and raises
+    :class:`Cancelled`. Neither changes the result.
     """
     if isinstance(draws, bool) or not isinstance(draws, int) or draws < 1:
         raise ValueError(f"draws must be a whole number of at least 1 (is {draws!r})")
@@ -680,8 +688,13 @@ def run_uncertainty(case: Case, draws: int, seed: int | None = None, *,
         raise ValueError(f"seed must be a whole number ≥ 0 (is {seed!r})")
     check(case)
     specs = specs_of(case, block)
+    _check_cancel(cancel)
     batch, replaced = draw_cases(case, draws, seed, block)
-    sol = _solve_all(batch, workers)
+    _check_cancel(cancel)
+    if progress is not None:
+        progress(0, draws)
+    sol = _solve_all(batch, workers, progress, cancel)
+    _check_cancel(cancel)
     nominal = float(np.sign(case.templates[-1].roll - case.templates[0].roll) or 1.0)
     clusters, labels, values = _summarise(sol, draws, nominal, case.occupant.portal)
     with_solution = int(np.unique(sol.draw).size)
@@ -837,3 +850,31 @@ def run_cli(case: Case, draws: int, seed: int | None = None, as_json: bool = Fal
     lines = [case.title or "(untitled case)", "", uncertainty_report(result)]
     lines.append("Nominal case, " + baseline_candidates(case).summary + ".\n")
     return "\n".join(lines)
+
+
+def convert_block(block: Mapping[str, Any], from_units: str, to_units: str) -> dict[str, Any]:
+    """The uncertainty block with its numbers re-expressed in ``to_units``.
+
+    The block is kept in the case's units, so switching a case between "us"
+    and "si" must convert it too (0.25 ft of CG height is 0.0762 m, not
+    0.25 m). Keys it does not know are copied as they are.
+    """
+    source, target = unit_system(from_units), unit_system(to_units)
+    out: dict[str, Any] = {}
+    for key, entry in block.items():
+        quantity: Quantity | None = None
+        if key in _SCALARS:
+            quantity = _SCALARS[key][1]
+        elif key in _GROUPS:
+            quantity = _GROUPS[key]
+        else:
+            parts = key.split(".")
+            if len(parts) == 3 and parts[0] == "templates":
+                quantity = _TEMPLATE_QUANTITY.get(parts[2])
+        if quantity is None or not isinstance(entry, Mapping):
+            out[key] = entry
+            continue
+        scale = source.factor(quantity) / target.factor(quantity)
+        out[key] = {name: (tidy(value * scale) if _number(value) else value)
+                    for name, value in entry.items()}
+    return out

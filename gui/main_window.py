@@ -50,6 +50,7 @@ from .selection import Selection
 from .solutions_table import SolutionsTable
 from .template_editor import TemplateEditor
 from .trajectory import TrajectoryPanel
+from .uncertainty_panel import UncertaintyPanel
 
 CASE_FILTER = "OTM cases (*.otm);;All files (*)"
 OPEN_FILTER = "Cases and workbooks (*.otm *.xlsx);;OTM cases (*.otm);;Excel workbooks (*.xlsx)"
@@ -85,6 +86,7 @@ class MainWindow(QMainWindow):
         self.parameters = ParametersPanel(self.document)
         self.solutions = SolutionsTable(self.document, self.selection)
         self.trajectory = TrajectoryPanel(self.document, self.selection)
+        self.uncertainty = UncertaintyPanel(self.document, self.selection)
         self.setCentralWidget(self.plots)
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks
                             | QMainWindow.DockOption.AllowTabbedDocks)
@@ -92,7 +94,10 @@ class MainWindow(QMainWindow):
                                          Qt.DockWidgetArea.LeftDockWidgetArea)
         self.parameters_dock = self._dock("Case", self.parameters,
                                           Qt.DockWidgetArea.LeftDockWidgetArea)
+        self.uncertainty_dock = self._dock("Uncertainty", self.uncertainty,
+                                           Qt.DockWidgetArea.LeftDockWidgetArea)
         self.tabifyDockWidget(self.templates_dock, self.parameters_dock)
+        self.tabifyDockWidget(self.parameters_dock, self.uncertainty_dock)
         self.templates_dock.raise_()
         self.solutions_dock = self._dock("Solutions", self.solutions,
                                          Qt.DockWidgetArea.BottomDockWidgetArea)
@@ -105,6 +110,8 @@ class MainWindow(QMainWindow):
         self.statusBar().addWidget(self.status, 1)
         self._build_menus()
 
+        self.uncertainty.result_ready.connect(self.plots.show_uncertainty)
+        self.document.case_changed.connect(self._on_case_changed_for_uncertainty)
         self.document.result_changed.connect(self._on_result_changed)
         self.document.problems_changed.connect(self._on_problems_changed)
         self.document.path_changed.connect(self._update_title)
@@ -222,14 +229,22 @@ class MainWindow(QMainWindow):
             edit.addAction(action)
 
         view = bar.addMenu("&View")
-        for dock in (self.templates_dock, self.parameters_dock, self.solutions_dock,
-                     self.trajectory_dock):
+        for dock in (self.templates_dock, self.parameters_dock, self.uncertainty_dock,
+                     self.solutions_dock, self.trajectory_dock):
             view.addAction(dock.toggleViewAction())
+        view.addSeparator()
+        view.addAction(self.plots.baseline_action)
 
         help_menu = bar.addMenu("&Help")
         help_menu.addAction(self._action("How the &Model Works", self.show_model_help,
                                          QKeySequence.StandardKey.HelpContents))
         help_menu.addAction(self._action("&About OTM", self.show_about))
+
+    def _on_case_changed_for_uncertainty(self, _case: object) -> None:
+        """Monte Carlo bands from another case stay on the plots, marked out of date."""
+        result = self.uncertainty.last_result
+        if result is not None:
+            self.plots.show_uncertainty(result, out_of_date=self.uncertainty.out_of_date)
 
     # Document state ------------------------------------------------------------
     def _update_title(self, *_: object) -> None:
@@ -590,6 +605,8 @@ class MainWindow(QMainWindow):
         if not self._confirm_discard():
             event.ignore()
             return
+        self.uncertainty.cancel()
+        self.uncertainty.wait(5)
         self._save_layout()
         self.autosaver.discard()
         event.accept()

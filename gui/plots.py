@@ -19,11 +19,20 @@ import pyqtgraph as pg
 from numpy.typing import NDArray
 from pyqtgraph.GraphicsScene.mouseEvents import MouseClickEvent
 from PySide6.QtCore import QEvent, QObject, QPointF, QSignalBlocker, Qt
-from PySide6.QtGui import QPen
-from PySide6.QtWidgets import QGridLayout, QLabel, QSizePolicy, QVBoxLayout, QWidget
+from PySide6.QtGui import QAction, QPen, QResizeEvent
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QGridLayout,
+    QHBoxLayout,
+    QLabel,
+    QSizePolicy,
+    QVBoxLayout,
+    QWidget,
+)
 
 from core import Result
 from core.tables import TEMPLATE_COLUMNS, format_number
+from core.uncertainty import UncertaintyResult, baseline_candidates
 from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
@@ -116,6 +125,44 @@ REST_PEN = _pen(PURPLE, dashes=[10.0, 5.0], width=1.5)
 SOLUTION_SIZE = 16.0
 SOLUTION_SELECTED_SIZE = 24.0
 
+BAND_PLOTS = ("longitudinal", "lateral")
+"""The plots that show the Monte Carlo clusters' bands."""
+
+BAND_RGB = (0, 114, 178)
+"""The clusters' bands: translucent blue, more opaque the more probable the cluster."""
+
+UNCERTAINTY_LABEL = "Monte Carlo 5–95 %"
+"""The legend entry of the clusters' bands."""
+
+BASELINE_GREY = "#6E6E6E"
+BASELINE_BAND_BRUSH = (120, 120, 120, 38)
+BASELINE_LABEL = "longitudinal-only"
+"""The legend entry of the longitudinal-only baseline (Funk and Luepke's kind of model)."""
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def baseline_summary(result: Result) -> str:
+    """'longitudinal-only: 14 candidates in 7 bands; with lateral matching: 2 solutions'."""
+    base = baseline_candidates(result)
+    return (f"longitudinal-only: {_plural(len(base.longitudinal_candidates), 'candidate')} in "
+            f"{_plural(len(base.longitudinal_bands), 'band')}; with lateral matching: "
+            f"{_plural(len(base.solutions), 'solution')}")
+
+
+def _region(brush: tuple[int, int, int, int], z: float) -> pg.LinearRegionItem:
+    """A fixed vertical band over the whole height of a plot (no pen, no hover)."""
+    region = pg.LinearRegionItem(values=(0.0, 0.0), orientation="vertical", movable=False,
+                                 brush=pg.mkBrush(*brush), pen=pg.mkPen(None))
+    region.setZValue(z)
+    for line in region.lines:
+        line.setPen(pg.mkPen(None))
+        line.setHoverPen(pg.mkPen(None))
+    region.setAcceptHoverEvents(False)
+    return region
+
 
 def _style_plot(widget: pg.PlotWidget, title: str) -> None:
     """White background, dark axes and text, a light grid."""
@@ -136,6 +183,38 @@ def _roll_direction_text(direction: float) -> str:
     return "left-side leading" if direction < 0 else "right-side leading"
 
 
+class ElidedLabel(QLabel):
+    """A one-line label that may be narrower than its text: it then ends in
+    "…" and shows the whole text as its tooltip (so a header row never
+    widens the window)."""
+
+    def __init__(self, text: str = "", parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._full = ""
+        self.setTextFormat(Qt.TextFormat.PlainText)
+        self.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+        self.setMinimumWidth(40)
+        self.set_full_text(text)
+
+    def full_text(self) -> str:
+        """The text before eliding."""
+        return self._full
+
+    def set_full_text(self, text: str) -> None:
+        """Show ``text``, elided to the label's width."""
+        self._full = text
+        self.setToolTip(text)
+        self._elide()
+
+    def _elide(self) -> None:
+        self.setText(self.fontMetrics().elidedText(self._full, Qt.TextElideMode.ElideRight,
+                                                   max(self.width(), 40)))
+
+    def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802 (Qt's name)
+        super().resizeEvent(event)
+        self._elide()
+
+
 class PlotsPanel(QWidget):
     """Figs 3–6 of the paper over the roll number, linked to one selection.
 
@@ -147,6 +226,15 @@ class PlotsPanel(QWidget):
     ``"lateral"`` to their scatter items; ``cursors`` the vertical cursor line
     of each plot; ``stale_mark`` the banner shown while the case has problems;
     ``readout`` the hover read-out under the plots.
+
+    :meth:`show_uncertainty` draws a Monte Carlo result's clusters as bands
+    (``uncertainty_bands[plot]``, one per cluster, with ``uncertainty_labels``)
+    on the two point-of-rest plots. :meth:`set_baseline_visible` (the header
+    row's ``baseline_toggle`` check box, or the checkable ``baseline_action``
+    for a menu) overlays on the longitudinal plot what a longitudinal-only
+    model reports: ``baseline_markers`` (grey triangles at the POR line, one
+    per longitudinal candidate), ``baseline_bands`` (light grey, one per
+    longitudinal band) and ``baseline_label`` (the one-line comparison).
 
     Clicking a solution marker selects that solution; dragging a cursor (or
     clicking an empty place in a plot) sets the selection's cursor time.
@@ -172,6 +260,17 @@ class PlotsPanel(QWidget):
         self.legends: dict[str, pg.LegendItem] = {}
         self.solution_markers: dict[str, pg.ScatterPlotItem] = {}
         self.candidate_markers: dict[str, pg.ScatterPlotItem] = {}
+        self.uncertainty_bands: dict[str, list[pg.LinearRegionItem]] = {
+            name: [] for name in BAND_PLOTS}
+        self.uncertainty_labels: dict[str, list[pg.TextItem]] = {name: [] for name in BAND_PLOTS}
+        self.uncertainty_result: UncertaintyResult | None = None
+        self.baseline_bands: list[pg.LinearRegionItem] = []
+        self._baseline_visible = False
+        # What the legends show for the bands (a sample, never drawn in a plot).
+        self.uncertainty_legend_samples = {
+            name: pg.BarGraphItem(x=[0.0], height=[1.0], width=1.0,
+                                  brush=pg.mkBrush(*BAND_RGB, 80), pen=pg.mkPen(None))
+            for name in BAND_PLOTS}
         self._build()
 
         document.result_changed.connect(self._on_result_changed)
@@ -218,6 +317,8 @@ class PlotsPanel(QWidget):
         self._build_yaw()
         for name in ("longitudinal", "lateral"):
             self._build_rest_plot(name)
+            self.plots[name].getPlotItem().vb.sigRangeChanged.connect(
+                lambda *_: self._place_uncertainty_labels())
         for name in PLOT_NAMES:
             self._build_cursor(name)
             widget = self.plots[name]
@@ -227,12 +328,48 @@ class PlotsPanel(QWidget):
                 lambda ev, name=name: self._on_plot_clicked(name, ev))
             widget.installEventFilter(self)
 
+        self._build_baseline()
+
         layout = QVBoxLayout(self)
         layout.setContentsMargins(2, 2, 2, 2)
         layout.setSpacing(3)
+        layout.addLayout(self._build_header())
         layout.addWidget(self.stale_mark)
         layout.addLayout(grid, 1)
         layout.addWidget(self.readout)
+
+    def _build_header(self) -> QHBoxLayout:
+        """One slim row over the plots: the baseline toggle and what it says,
+        and a note on the Monte Carlo bands while they are shown."""
+        self.baseline_action = QAction("Longitudinal-only baseline", self)
+        self.baseline_action.setCheckable(True)
+        self.baseline_action.setStatusTip(
+            "Show on the longitudinal plot what a longitudinal-only model (no yaw, no "
+            "lateral match; Funk and Luepke's kind) would report")
+        self.baseline_action.toggled.connect(self.set_baseline_visible)
+        self.baseline_toggle = QCheckBox("Longitudinal-only baseline")
+        self.baseline_toggle.setToolTip(self.baseline_action.statusTip())
+        self.baseline_toggle.toggled.connect(self.set_baseline_visible)
+        self.baseline_toggle.setSizePolicy(QSizePolicy.Policy.Fixed, QSizePolicy.Policy.Fixed)
+        self.baseline_label = ElidedLabel()
+        self.baseline_label.setStyleSheet(f"QLabel {{ color: {BASELINE_GREY}; }}")
+        self.baseline_label.hide()
+        row = QHBoxLayout()
+        row.setContentsMargins(4, 0, 4, 0)
+        row.setSpacing(10)
+        row.addWidget(self.baseline_toggle)
+        row.addWidget(self.baseline_label, 1)
+        return row
+
+    def _build_baseline(self) -> None:
+        item = self.plots["longitudinal"].getPlotItem()
+        self.baseline_markers = pg.ScatterPlotItem(
+            symbol="t", size=11, pen=pg.mkPen(BASELINE_GREY, width=1.0),
+            brush=pg.mkBrush(170, 170, 170, 230), name=BASELINE_LABEL, antialias=True)
+        self.baseline_markers.setZValue(15)  # over the candidates' circles, under the stars
+        self.baseline_markers.setVisible(False)
+        item.addItem(self.baseline_markers, ignoreBounds=True)
+        self.legends["longitudinal"].removeItem(self.baseline_markers)  # listed while shown
 
     def _add_legend(self, name: str) -> pg.LegendItem:
         """A legend under the plot's x axis, in two rows, so it never hides data."""
@@ -355,6 +492,113 @@ class PlotsPanel(QWidget):
             raise IndexError(index)
         self.selection.select_solution(index, self._result.solutions[index].t)
 
+    # The Monte Carlo bands and the baseline -----------------------------------
+    def show_uncertainty(self, result: UncertaintyResult | None,
+                         out_of_date: bool = False) -> None:
+        """Draw each cluster's 5–95 % range of |roll number| as a translucent
+        band on the longitudinal and lateral plots, with its probability over
+        it; None removes them. ``out_of_date`` says so in the header's note."""
+        self.uncertainty_result = result
+        clusters = result.clusters if result is not None else ()
+        for name in BAND_PLOTS:
+            item = self.plots[name].getPlotItem()
+            bands, labels = self.uncertainty_bands[name], self.uncertainty_labels[name]
+            while len(bands) > len(clusters):
+                item.removeItem(bands.pop())
+                item.removeItem(labels.pop())
+            while len(bands) < len(clusters):
+                band = _region((*BAND_RGB, 40), -15.0)
+                item.addItem(band, ignoreBounds=True)
+                bands.append(band)
+                label = pg.TextItem(color=BLUE, anchor=(0.5, 0.0), fill=(255, 255, 255, 170))
+                label.setZValue(25)
+                item.addItem(label, ignoreBounds=True)
+                labels.append(label)
+            for band, label, cluster in zip(bands, labels, clusters, strict=True):
+                p = cluster.percentiles["roll_number"]
+                low, high = sorted((abs(p.p05), abs(p.p95)))
+                band.setRegion((low, high))
+                band.setBrush(pg.mkBrush(*BAND_RGB, int(25 + 70 * cluster.probability)))
+                percent = 100.0 * cluster.probability
+                label.setText(f"{percent:.0f}%" if percent >= 1.0 else "<1%")
+                label.setToolTip(f"{percent:.1f} % of draws eject between {low:.3f} and "
+                                 f"{high:.3f} rolls (5–95 %)")
+        self._place_uncertainty_labels()
+        text = UNCERTAINTY_LABEL + (" (out of date)" if out_of_date else "")
+        for name in BAND_PLOTS:
+            legend, sample = self.legends[name], self.uncertainty_legend_samples[name]
+            listed = legend.getLabel(sample) is not None
+            if result is None and listed:
+                legend.removeItem(sample)
+            elif result is not None and not listed:
+                legend.addItem(sample, text)
+            elif result is not None:
+                legend.getLabel(sample).setText(text)
+
+    def _place_uncertainty_labels(self) -> None:
+        """Keep the clusters' labels at the top of their plots (staggered in
+        two rows so neighbours do not overlap)."""
+        for name in BAND_PLOTS:
+            labels = self.uncertainty_labels[name]
+            if not labels:
+                continue
+            (_, _), (y0, y1) = self.plots[name].getPlotItem().vb.viewRange()
+            order = np.argsort([band.getRegion()[0] for band in self.uncertainty_bands[name]])
+            for rank, i in enumerate(order):
+                band = self.uncertainty_bands[name][int(i)]
+                low, high = band.getRegion()
+                labels[int(i)].setPos(0.5 * (low + high), y1 - (0.09 if rank % 2 else 0.0)
+                                      * (y1 - y0))
+
+    @property
+    def baseline_visible(self) -> bool:
+        """Whether the longitudinal-only baseline is shown."""
+        return self._baseline_visible
+
+    def set_baseline_visible(self, visible: bool) -> None:
+        """Show or hide the longitudinal-only baseline on the longitudinal plot."""
+        visible = bool(visible)
+        for control in (self.baseline_toggle, self.baseline_action):
+            if control.isChecked() != visible:
+                with QSignalBlocker(control):
+                    control.setChecked(visible)
+        if visible == self._baseline_visible:
+            return
+        self._baseline_visible = visible
+        legend = self.legends["longitudinal"]
+        if visible:
+            legend.addItem(self.baseline_markers, BASELINE_LABEL)
+        else:
+            legend.removeItem(self.baseline_markers)
+        self.baseline_markers.setVisible(visible)
+        self.baseline_label.setVisible(visible)
+        for band in self.baseline_bands:
+            band.setVisible(visible)
+        self._draw_baseline()
+
+    def _draw_baseline(self) -> None:
+        """Put the result's longitudinal candidates and bands into the
+        baseline's items (only while it is shown; bands are reused)."""
+        result = self._result
+        if not self._baseline_visible or result is None:
+            return
+        item = self.plots["longitudinal"].getPlotItem()
+        bands = result.longitudinal_bands
+        while len(self.baseline_bands) > len(bands):
+            item.removeItem(self.baseline_bands.pop())
+        while len(self.baseline_bands) < len(bands):
+            band = _region(BASELINE_BAND_BRUSH, -20.0)
+            item.addItem(band, ignoreBounds=True)
+            self.baseline_bands.append(band)
+        for band, b in zip(self.baseline_bands, bands, strict=True):
+            band.setRegion(sorted((abs(b.start_roll_number), abs(b.end_roll_number))))
+            band.setVisible(True)
+        por = result.case.rest.x / self._system.factor("length")
+        candidates = result.longitudinal_candidates
+        self.baseline_markers.setData([abs(c.roll_number) for c in candidates],
+                                      [por] * len(candidates))
+        self.baseline_label.set_full_text(baseline_summary(result))
+
     # Drawing -------------------------------------------------------------
     def redraw(self) -> None:
         """Put the document's last result into every plot (setData, no new items)."""
@@ -402,6 +646,7 @@ class PlotsPanel(QWidget):
                 [por] * len(candidates[name]))
         self._draw_solutions()
         self._draw_labels()
+        self._draw_baseline()
         for line in self.cursors.values():
             line.setBounds((0.0, end))
         self._place_cursors()

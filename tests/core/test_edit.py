@@ -95,3 +95,14 @@ def test_new_case_solves():
     result = solve(new_case("si"))
     assert result.case.units == "si"
     assert len(result.templates) == 3
+
+
+def test_the_unit_switch_converts_the_uncertainty_block(case):
+    si = set_field(case, "units", "si")
+    assert si.uncertainty["vehicle.cg_height"]["sd"] == pytest.approx(0.25 * 0.3048)
+    assert si.uncertainty["occupant.chi"]["min"] == pytest.approx(-4.5 * 0.3048)
+    assert si.uncertainty["vehicle.drag_factor"] == case.uncertainty["vehicle.drag_factor"]
+    assert si.uncertainty["templates.yaw"] == case.uncertainty["templates.yaw"]  # degrees
+    assert si.uncertainty["rest.position"]["sd"] == pytest.approx(2.0 * 0.3048)
+    back = set_field(si, "units", "us")
+    assert back.uncertainty == case.uncertainty

@@ -283,3 +283,17 @@ def test_export_excel_then_open_gives_the_case_back(window, tmp_path):
     assert window.open_path(path)
     assert window.document.case == before
     assert window.document.path is None  # a workbook opens unsaved; Save writes .otm
+
+
+def test_a_monte_carlo_run_draws_bands_on_the_plots(window, qtbot):
+    panel = window.uncertainty
+    panel.draws_box.setValue(300)
+    with qtbot.waitSignal(panel.result_ready, timeout=60_000):
+        panel.run_button.click()
+    assert panel.last_result is not None
+    assert window.plots.uncertainty_result is panel.last_result
+    shown = [b for b in window.plots.uncertainty_bands["longitudinal"] if b.isVisible()]
+    assert len(shown) == len(panel.last_result.clusters)
+    view = window.menuBar().actions()[2].menu()
+    assert window.plots.baseline_action in view.actions()
+    assert window.uncertainty_dock.toggleViewAction() in view.actions()
