@@ -811,10 +811,15 @@ class Baseline:
 
     @property
     def summary(self) -> str:
-        """One line, e.g. "longitudinal-only: 7 candidates; with lateral matching: 2 solutions"."""
-        n, k = len(self.longitudinal_bands), len(self.solutions)
-        return (f"longitudinal-only: {n} candidate{'s' if n != 1 else ''}; "
-                f"with lateral matching: {k} solution{'s' if k != 1 else ''}")
+        """One line: "longitudinal-only: 14 candidates in 7 bands; with lateral
+        matching: 2 solutions" (the paper's "seven possible ejection points" are
+        the seven bands)."""
+        def count(n: int, word: str) -> str:
+            return f"{n} {word}{'s' if n != 1 else ''}"
+
+        return (f"longitudinal-only: {count(len(self.longitudinal_candidates), 'candidate')} "
+                f"in {count(len(self.longitudinal_bands), 'band')}; with lateral matching: "
+                f"{count(len(self.solutions), 'solution')}")
 
 
 def baseline_candidates(result_or_case: Result | Case) -> Baseline:

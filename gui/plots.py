@@ -140,16 +140,9 @@ BASELINE_LABEL = "longitudinal-only"
 """The legend entry of the longitudinal-only baseline (Funk and Luepke's kind of model)."""
 
 
-def _plural(n: int, word: str) -> str:
-    return f"{n} {word}" if n == 1 else f"{n} {word}s"
-
-
 def baseline_summary(result: Result) -> str:
     """'longitudinal-only: 14 candidates in 7 bands; with lateral matching: 2 solutions'."""
-    base = baseline_candidates(result)
-    return (f"longitudinal-only: {_plural(len(base.longitudinal_candidates), 'candidate')} in "
-            f"{_plural(len(base.longitudinal_bands), 'band')}; with lateral matching: "
-            f"{_plural(len(base.solutions), 'solution')}")
+    return baseline_candidates(result).summary
 
 
 def _region(brush: tuple[int, int, int, int], z: float) -> pg.LinearRegionItem:

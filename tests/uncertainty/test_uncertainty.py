@@ -489,7 +489,8 @@ def test_report_of_a_run_without_solutions(case):
 def test_baseline_longitudinal_only_against_lateral_matching(case):
     """The paper: seven longitudinal ejection points, two that also match laterally."""
     base = baseline_candidates(case)
-    assert base.summary == "longitudinal-only: 7 candidates; with lateral matching: 2 solutions"
+    assert base.summary == ("longitudinal-only: 14 candidates in 7 bands; "
+                            "with lateral matching: 2 solutions")
     assert len(base.longitudinal_candidates) == 14
     assert baseline_candidates(solve(case)).summary == base.summary
 
@@ -497,7 +498,7 @@ def test_baseline_longitudinal_only_against_lateral_matching(case):
 def test_cli_text_and_json(example):
     text = run_cli(example, 60, 5)
     assert text.startswith(example.title)
-    assert "longitudinal-only: 7 candidates" in text
+    assert "longitudinal-only: 14 candidates in 7 bands" in text
     data = json.loads(run_cli(example, 60, 5, as_json=True))
     assert data["draws"] == 60
     assert data["seed"] == 5
