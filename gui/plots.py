@@ -100,9 +100,9 @@ def _traces(axis: str) -> tuple[Trace, ...]:
         Trace(f"vehicle_{axis}", "vehicle", "length", _pen(INK)),
         Trace(f"land_{axis}", "landing", "length",
               _pen(BLUE, dashes=[1.0, 2.0])),
-        Trace(f"por_min_{axis}", "POR, μ_min", "length",
+        Trace(f"por_min_{axis}", "POR μ_min", "length",
               _pen(VERMILLION, dashes=[6.0, 2.0, 1.5, 2.0])),
-        Trace(f"por_max_{axis}", "POR, μ_max", "length",
+        Trace(f"por_max_{axis}", "POR μ_max", "length",
               _pen(GREEN, dashes=[3.0, 2.0])),
     )
 
@@ -131,7 +131,7 @@ BAND_PLOTS = ("longitudinal", "lateral")
 BAND_RGB = (0, 114, 178)
 """The clusters' bands: translucent blue, more opaque the more probable the cluster."""
 
-UNCERTAINTY_LABEL = "Monte Carlo 5–95 %"
+UNCERTAINTY_LABEL = "MC 5–95 %"
 """The legend entry of the clusters' bands."""
 
 BASELINE_GREY = "#6E6E6E"

@@ -205,7 +205,7 @@ def test_hovering_reads_the_values_at_that_roll_number(qtbot, panel, document):
     i = int(np.argmin(np.abs(roll - shown)))
     assert f"t {curves.t[i]:.3f} s" in text
     assert f"vehicle {curves.vehicle_x[i] / FOOT:.1f} ft" in text
-    assert "POR, μ_max" in text
+    assert "POR μ_max" in text
 
 
 def test_clicking_an_empty_place_puts_the_cursor_there(qtbot, panel, document, selection):
