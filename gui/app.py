@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from PySide6.QtCore import QCoreApplication, Qt
-from PySide6.QtGui import QGuiApplication
+from PySide6.QtGui import QGuiApplication, QIcon
 from PySide6.QtWidgets import QApplication
 
 ORGANIZATION = "OTM"
@@ -24,6 +24,10 @@ def make_app() -> QApplication:
     QCoreApplication.setApplicationName(APPLICATION)
     app = QApplication(sys.argv[:1])
     app.setApplicationDisplayName("OTM")
+    app.setDesktopFileName("otm")
+    from resources import resource
+
+    app.setWindowIcon(QIcon(str(resource("icons/otm.svg"))))
     return app
 
 
