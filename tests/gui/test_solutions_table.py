@@ -9,18 +9,9 @@ from PySide6.QtGui import QBrush
 from core import edit
 from core.tables import SOLUTION_COLUMNS
 from gui.solutions_table import SolutionsTable
+from tests.gui.helpers import solved
 
 DISPLAY = Qt.ItemDataRole.DisplayRole
-
-
-def solved(qtbot, document, change) -> None:
-    """Make ``change`` (a callable) and wait for the new result.
-
-    The solver may run on its worker thread when the machine is slow, so the
-    result can arrive after the edit returns.
-    """
-    with qtbot.waitSignal(document.result_changed, timeout=10_000):
-        change()
 
 
 @pytest.fixture

@@ -11,16 +11,7 @@ from core import edit
 from core.tables import SOLUTION_COLUMNS
 from core.units import FOOT, US
 from gui.trajectory import TrajectoryPanel
-
-
-def solved(qtbot, document, change) -> None:
-    """Make ``change`` (a callable) and wait for the new result.
-
-    The solver may run on its worker thread when the machine is slow, so the
-    result can arrive after the edit returns.
-    """
-    with qtbot.waitSignal(document.result_changed, timeout=10_000):
-        change()
+from tests.gui.helpers import solved
 
 
 @pytest.fixture
