@@ -1634,10 +1634,15 @@ SECTIONS: Final = (
     ("plots", "Plots over the roll (Figs 3–6)"),
     ("table2", "Ejection solutions (Table 2), near misses, candidates and bands"),
     ("views", "Top and side view of each solution"),
+    ("uncertainty", "How sure: Monte Carlo over the uncertain inputs"),
     ("method", "Method and the interpretations this program makes"),
     ("audit", "Audit"),
 )
 """The report's sections in order: (anchor, contents entry)."""
+
+MC_DRAWS: Final = 2000
+MC_SEED: Final = 1
+"""The report's Monte Carlo: a fixed seed, so the same case gives the same report."""
 
 KV_COLS: Final = (Col(align="left", wrap=True), Col(align="left"), Col(align="right"),
                   Col(align="left"))
@@ -1654,6 +1659,7 @@ def build_blocks(report: Report) -> list[Block]:
     blocks += [PageBreak(), *plots_section(report)]
     blocks += [PageBreak(), *solutions_section(report)]
     blocks += views_section(report)
+    blocks += uncertainty_section(report)
     blocks += [PageBreak(), *method_section(report)]
     blocks += audit_section(report)
     return blocks
@@ -1816,7 +1822,8 @@ def summary_section(report: Report) -> list[Block]:
                          f"{_plural(ab, 'band')} (Figs 5 and 6); a solution must match both "
                          "at once."))
     out.append(heading("Contents", H2))
-    out.append(Contents(SECTIONS))
+    out.append(Contents([(a, t) for a, t in SECTIONS
+                         if a != "uncertainty" or report.case.uncertainty]))
     out.append(Paragraph(f"Inputs SHA-256: {report.digest}", MONO, before=6.0))
     return out
 
@@ -2416,6 +2423,65 @@ def method_section(report: Report) -> list[Block]:
     out.append(heading("Reference", H2))
     out.append(Paragraph(f"{AUTHORS}: __{PAPER_TITLE}__. Piziali and Associates, Inc."))
     return out
+
+
+def uncertainty_section(report: Report) -> list[Block]:
+    """The Monte Carlo over the case's uncertainty block (none without one)."""
+    case = report.case
+    if not case.uncertainty:
+        return []
+    from core import CaseError
+    from core.uncertainty import baseline_candidates, run_uncertainty
+
+    head: list[Block] = [PageBreak(), Anchor("uncertainty"),
+                         heading("How sure: Monte Carlo over the uncertain inputs",
+                                 before=0.0)]
+    try:
+        mc = run_uncertainty(case, MC_DRAWS, MC_SEED)
+    except CaseError as exc:
+        return [*head, Paragraph("The case's uncertainty block cannot be used: "
+                                 + "; ".join(str(p) for p in exc.problems))]
+    keys = ", ".join(case.uncertainty)
+    rows = []
+    road, length = report.unit("road_speed"), report.unit("length")
+
+    def spread(name: str, quantity: Quantity, decimals: int, cluster: Any) -> str:
+        p = cluster.percentiles[name]
+        values = [abs(v) if name == "roll_number" else v for v in (p.median, p.p05, p.p95)]
+        if name == "roll_number":
+            lo, hi = sorted(values[1:])
+            return f"{values[0]:.3f} ({lo:.3f} to {hi:.3f})"
+        shown = [report.show(v, quantity, decimals) for v in values]
+        return f"{shown[0]} ({shown[1]} to {shown[2]})"
+
+    for i, cluster in enumerate(mc.clusters, 1):
+        rows.append([str(i), f"{100 * cluster.probability:.1f} %",
+                     spread("roll_number", "none", 3, cluster),
+                     spread("eject_time_s", "time", 3, cluster),
+                     spread("ejection_speed_mps", "road_speed", 1, cluster),
+                     spread("vertical_landing_speed_mps", "road_speed", 1, cluster),
+                     spread("air_distance_m", "length", 1, cluster),
+                     spread("slide_distance_m", "length", 1, cluster)])
+    cols = (Col(("#",)), Col(("share of", "draws")), Col(("roll number",)),
+            Col(("t", "(s)")), Col(("ejection speed", f"({road})")),
+            Col(("v_z,land", f"({road})")), Col(("air", f"({length})")),
+            Col(("slide", f"({length})")))
+    table = Table(cols, rows, caption="Ejection events over all draws: median (5 % to 95 %)",
+                  stretch=True)
+    return [
+        *head,
+        Paragraph(f"{MC_DRAWS} variants of the case were drawn (seed {MC_SEED}, so the "
+                  f"same case always gives these numbers) from the distributions of its "
+                  f"uncertainty block ({keys}); each was solved as the case itself. "
+                  f"{100 * mc.solution_share:.1f} % of the draws have a solution, "
+                  f"{100 * mc.no_solution_share:.1f} % have none. Solutions of different "
+                  "draws that are the same ejection event form one row; its share is the "
+                  "share of draws with a solution in it."),
+        table,
+        Paragraph(f"Nominal case, {baseline_candidates(report.result).summary}: matching "
+                  "the point of rest across the road as well as along it is what removes "
+                  "the other candidates a longitudinal-only model would report."),
+    ]
 
 
 def audit_section(report: Report) -> list[Block]:

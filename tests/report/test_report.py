@@ -556,3 +556,31 @@ def test_report_module_stays_out_of_the_core():
     source = (ROOT / "gui" / "report.py").read_text(encoding="utf-8")
     assert "from core.solutions" not in source
     assert "from core.ejection" not in source
+
+
+def test_the_monte_carlo_has_its_own_section(tmp_path):
+    """A case with an uncertainty block gets the seeded Monte Carlo section; one
+    without does not, and its contents list does not name it."""
+    import dataclasses
+    import subprocess
+    import unicodedata
+
+    from core.casefile import read_example
+    from gui.report import write_pdf
+
+    def text_of(case, name):
+        path = tmp_path / name
+        write_pdf(case, path)
+        out = subprocess.run(["pdftotext", "-layout", str(path), "-"], check=True,
+                             capture_output=True, text=True).stdout
+        return unicodedata.normalize("NFKC", out)
+
+    case = read_example()[0]
+    with_block = text_of(case, "mc.pdf")
+    assert "How sure: Monte Carlo over the uncertain inputs" in with_block
+    assert "2000 variants of the case were drawn (seed 1" in with_block
+    assert "1.938 (" in with_block
+    assert "3.655 (" in with_block
+    assert "with lateral matching: 2 solutions" in with_block
+    plain = text_of(dataclasses.replace(case, uncertainty=None), "plain.pdf")
+    assert "Monte Carlo" not in plain
