@@ -56,9 +56,9 @@ from .occupant import (
     seat_offset,
 )
 from .refine import find_minima
-from .solutions import _EDGE, MAX_STEP, TIME_TOLERANCE, miss
+from .solutions import EDGE, MAX_STEP, TIME_TOLERANCE, miss
 from .units import G
-from .vehicle import _GAUSS_NODES, _GAUSS_WEIGHTS, _KNOT_SPACING
+from .vehicle import GAUSS_NODES, GAUSS_WEIGHTS, KNOT_SPACING
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -351,7 +351,7 @@ class BatchModel:
         """The Hermite spline of Eqs 8–9 with VehicleMotion's knots, every draw's
         knot intervals one after another (ragged)."""
         m, n = self.size, self.templates
-        counts = np.maximum(1, np.ceil(self._dt / _KNOT_SPACING).astype(np.intp))  # (m, n-1)
+        counts = np.maximum(1, np.ceil(self._dt / KNOT_SPACING).astype(np.intp))  # (m, n-1)
         per_interval = np.ravel(counts)
         totals = counts.sum(axis=1)
         base = np.cumsum(totals) - totals  # each draw's first knot interval
@@ -380,9 +380,9 @@ class BatchModel:
         # of a template interval, so the rule runs once per template interval.
         rate = self._inv_dt * np.diff(self.alpha, axis=1)  # c = dα/dt [rad/s]
         h = 0.5 * self._dt / counts
-        tau = h[..., None] * (1.0 + _GAUSS_NODES)
+        tau = h[..., None] * (1.0 + GAUSS_NODES)
         wc, ws = np.cos(rate[..., None] * tau), np.sin(rate[..., None] * tau)
-        weights = h[..., None] * _GAUSS_WEIGHTS
+        weights = h[..., None] * GAUSS_WEIGHTS
         ic, is_, jc, js = (spread(np.sum(weights * f, axis=-1))
                            for f in (wc, ws, tau * wc, tau * ws))
         along = speed * ic - decel * jc
@@ -565,7 +565,7 @@ class BatchModel:
         rows = np.broadcast_to(np.arange(m)[:, None], mids.shape)
         inside = self.admissible(rows.ravel(), mids.ravel()).reshape(mids.shape)
         with np.errstate(invalid="ignore"):
-            ok = valid & inside & ~(cb - ca <= 4 * _EDGE)
+            ok = valid & inside & ~(cb - ca <= 4 * EDGE)
         padded = np.zeros((m, ok.shape[1] + 2), dtype=np.int8)
         padded[:, 1:-1] = ok
         change = np.diff(padded, axis=1)
@@ -727,7 +727,7 @@ class Windows:
         self.points = np.ceil(roll_time / MAX_STEP).astype(np.intp) + 1
         self.step = roll_time / (self.points - 1)
         self._roll_time = roll_time
-        lo_t, hi_t = start + _EDGE, end - _EDGE
+        lo_t, hi_t = start + EDGE, end - EDGE
         step = self.step[draw]
         j = np.ceil(lo_t / step).astype(np.intp)
         j = np.where(self._grid(draw, j - 1) >= lo_t, j - 1, j)
@@ -745,9 +745,9 @@ class Windows:
     def time(self, window: IntArray, position: IntArray) -> FloatArray:
         """The time [s] at ``position`` of window ``window``'s grid."""
         grid = self._grid(self.draw[window], self.j_lo[window] + position - 1)
-        return np.where(position == 0, self.start[window] + _EDGE,
+        return np.where(position == 0, self.start[window] + EDGE,
                         np.where(position == self.length[window] - 1,
-                                 self.end[window] - _EDGE, grid))
+                                 self.end[window] - EDGE, grid))
 
     def of_draw(self, i: int) -> list[tuple[float, float]]:
         """Draw ``i``'s windows as (start, end) pairs [s]."""

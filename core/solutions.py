@@ -38,7 +38,7 @@ MAX_STEP = 0.001
 TIME_TOLERANCE = 1e-6
 """Ejection times of solutions and candidates are refined to this [s]."""
 
-_EDGE = 1e-9
+EDGE = 1e-9
 """How far inside a window its first and last samples lie [s]."""
 
 
@@ -90,7 +90,7 @@ def admissible_windows(model: EjectionModel) -> list[tuple[float, float]]:
     inside = model.admissible(mids)
     windows: list[tuple[float, float]] = []
     for a, b, ok in zip(cuts[:-1], cuts[1:], inside, strict=True):
-        if not ok or b - a <= 4 * _EDGE:
+        if not ok or b - a <= 4 * EDGE:
             continue
         if windows and windows[-1][1] == a:
             windows[-1] = (windows[-1][0], float(b))
@@ -107,11 +107,11 @@ def sample_times(roll_time: float, windows: list[tuple[float, float]],
     window's ends (a hair inside, so that the sample is admissible).
     """
     n = int(np.ceil(roll_time / max_step)) + 1
-    ends = [e for a, b in windows for e in (a + _EDGE, b - _EDGE)]
+    ends = [e for a, b in windows for e in (a + EDGE, b - EDGE)]
     t = np.unique(np.concatenate([np.linspace(0.0, roll_time, n), ends]))
     window = np.full(t.shape, -1, dtype=np.intp)
     for i, (a, b) in enumerate(windows):
-        window[(t >= a + _EDGE) & (t <= b - _EDGE)] = i
+        window[(t >= a + EDGE) & (t <= b - EDGE)] = i
     return t, window
 
 

@@ -18,8 +18,8 @@ from .units import G
 
 FloatArray = NDArray[np.float64]
 
-_GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(8)
-_KNOT_SPACING = 0.02
+GAUSS_NODES, GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(8)
+KNOT_SPACING = 0.02
 """Largest gap [s] between knots of the interpolated path's Hermite spline."""
 
 
@@ -256,7 +256,7 @@ class VehicleMotion:
 
     def _build_spline(self) -> None:
         """Knots: each template interval cut into equal steps ≤ 5 ms."""
-        counts = np.maximum(1, np.ceil(np.diff(self.t) / _KNOT_SPACING).astype(int))
+        counts = np.maximum(1, np.ceil(np.diff(self.t) / KNOT_SPACING).astype(int))
         self._knot_count = counts.astype(float)
         self._knot_offset = np.concatenate([[0], np.cumsum(counts)[:-1]])
         interval = np.repeat(np.arange(len(counts)), counts)
@@ -265,10 +265,10 @@ class VehicleMotion:
                              self.t[-1:]])
         lo, hi = tk[:-1], tk[1:]
         half = 0.5 * (hi - lo)
-        nodes = (lo + half)[:, None] + half[:, None] * _GAUSS_NODES[None, :]
+        nodes = (lo + half)[:, None] + half[:, None] * GAUSS_NODES[None, :]
         vx, vy = self.velocity(nodes)
-        dx = np.sum(vx * _GAUSS_WEIGHTS, axis=1) * half  # Eq. (8), per knot interval
-        dy = np.sum(vy * _GAUSS_WEIGHTS, axis=1) * half  # Eq. (9), per knot interval
+        dx = np.sum(vx * GAUSS_WEIGHTS, axis=1) * half  # Eq. (8), per knot interval
+        dy = np.sum(vy * GAUSS_WEIGHTS, axis=1) * half  # Eq. (9), per knot interval
         xk = self.x[0] + np.concatenate([[0.0], np.cumsum(dx)])
         yk = self.y[0] + np.concatenate([[0.0], np.cumsum(dy)])
         vxk, vyk = self.velocity(tk)

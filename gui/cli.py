@@ -60,6 +60,12 @@ def read_any(path: str) -> tuple[Case, list[str]]:
     return read_case(path)
 
 
+def _case_arguments(command: argparse.ArgumentParser) -> None:
+    """CASE or --example, which every command that reads a case takes."""
+    command.add_argument("case", nargs="?", metavar="CASE", help="a .otm or .xlsx case")
+    command.add_argument("--example", action="store_true", help="use the bundled paper case")
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="otm", description="Occupant Trajectory Model. With no command, opens the "
@@ -68,22 +74,19 @@ def _parser() -> argparse.ArgumentParser:
     solve_p = sub.add_parser("solve", help="print Table 1 and the ejection solutions",
                              description="Solve a case and print the template table (Table 1) "
                              "and the ejection solutions (Table 2) in the case's units.")
-    solve_p.add_argument("case", nargs="?", metavar="CASE", help="a .otm case file")
-    solve_p.add_argument("--example", action="store_true", help="use the bundled paper case")
+    _case_arguments(solve_p)
     solve_p.add_argument("--json", action="store_true",
                          help="print one JSON object, SI units in the key names")
     convert_p = sub.add_parser("convert", help="convert between .otm and .xlsx",
                                description="Convert a case between a .otm file and an Excel "
                                "workbook; the output's suffix says which.")
-    convert_p.add_argument("case", nargs="?", metavar="CASE", help="a .otm or .xlsx case")
-    convert_p.add_argument("--example", action="store_true", help="use the bundled paper case")
+    _case_arguments(convert_p)
     convert_p.add_argument("-o", "--output", required=True, metavar="OUT",
                            help="the file to write (.otm or .xlsx)")
     report_p = sub.add_parser("report", help="write the printed report as PDF",
                               description="Write the report of a case as a PDF, without a "
                               "window.")
-    report_p.add_argument("case", nargs="?", metavar="CASE", help="a .otm or .xlsx case")
-    report_p.add_argument("--example", action="store_true", help="use the bundled paper case")
+    _case_arguments(report_p)
     report_p.add_argument("-o", "--output", required=True, metavar="OUT.pdf",
                           help="the PDF to write")
     report_p.add_argument("--paper", choices=("letter", "a4"), default="letter",
@@ -92,8 +95,7 @@ def _parser() -> argparse.ArgumentParser:
                            description="Draw N variants of the case from its uncertainty "
                            "block, solve each, and print the clusters of ejection solutions "
                            "with their probability and 5/50/95 percent values.")
-    unc_p.add_argument("case", nargs="?", metavar="CASE", help="a .otm or .xlsx case")
-    unc_p.add_argument("--example", action="store_true", help="use the bundled paper case")
+    _case_arguments(unc_p)
     unc_p.add_argument("--draws", type=int, default=2000, metavar="N",
                        help="number of draws (default 2000)")
     unc_p.add_argument("--seed", type=int, default=None, metavar="S",
