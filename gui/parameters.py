@@ -18,6 +18,7 @@ import math
 from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtGui import QColor, QPainter, QPaintEvent, QPen, QWheelEvent
@@ -145,7 +146,29 @@ def _paint_invalid_border(widget: QWidget) -> None:
     painter.end()
 
 
-class QuantitySpinBox(QDoubleSpinBox):
+if TYPE_CHECKING:  # for the type checker the mixin is a widget
+    _WidgetBase = QWidget
+else:  # at run time a plain class before the Qt base, so super() reaches that base
+    _WidgetBase = object
+
+
+class _FieldBehaviour(_WidgetBase):
+    """What every field widget of the panel shares: a red border while its value
+    has a problem, and the mouse wheel only when focused (so that scrolling the
+    panel never changes a value)."""
+
+    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: N802 (Qt's name)
+        super().paintEvent(event)
+        _paint_invalid_border(self)
+
+    def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802 (Qt's name)
+        if self.hasFocus():
+            super().wheelEvent(event)
+        else:
+            event.ignore()
+
+
+class QuantitySpinBox(_FieldBehaviour, QDoubleSpinBox):
     """A spin box for one :class:`NumberSpec`, showing SI values in a unit system.
 
     The wheel turns it only while it has focus, so scrolling the panel never
@@ -194,18 +217,8 @@ class QuantitySpinBox(QDoubleSpinBox):
         """The shown value in SI (radians for angles)."""
         return self.system.to_si(self.value(), self.spec.quantity)
 
-    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: N802 (Qt's name)
-        super().paintEvent(event)
-        _paint_invalid_border(self)
 
-    def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802 (Qt's name)
-        if self.hasFocus():
-            super().wheelEvent(event)
-        else:
-            event.ignore()
-
-
-class ChoiceBox(QComboBox):
+class ChoiceBox(_FieldBehaviour, QComboBox):
     """A combo box of (text, value) choices that turns with the wheel only when focused."""
 
     def __init__(self, choices: tuple[tuple[str, str], ...],
@@ -228,16 +241,6 @@ class ChoiceBox(QComboBox):
     def show_value(self, value: str) -> None:
         """Select the choice ``value`` (none if it is not one of them)."""
         self.setCurrentIndex(self.findData(value))
-
-    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: N802 (Qt's name)
-        super().paintEvent(event)
-        _paint_invalid_border(self)
-
-    def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802 (Qt's name)
-        if self.hasFocus():
-            super().wheelEvent(event)
-        else:
-            event.ignore()
 
 
 class ParametersPanel(QWidget):
