@@ -11,9 +11,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from .units import UNIT_NAMES, US, Quantity, UnitSystem, tidy, unit_system
+
+if TYPE_CHECKING:
+    from .uncertainty import UncertaintyResult
 
 PathModel = Literal["interpolated", "polyline"]
 PathInput = Literal["ds_y", "xy"]
@@ -157,7 +160,9 @@ class Case:
 
     ``units`` is how the case is shown and written ("us" or "si"); it does
     not change any value. ``uncertainty`` is the case file's optional block,
-    kept as read (in the case's units).
+    kept as read (in the case's units). ``uncertainty_results`` is the last
+    Monte Carlo run kept with the case (:mod:`core.saved_run`); it is not an
+    input: two cases that differ only in it are equal, and solving ignores it.
     """
 
     vehicle: Vehicle
@@ -169,6 +174,8 @@ class Case:
     units: str = "us"
     path_input: str = "ds_y"
     uncertainty: dict[str, Any] | None = field(default=None, compare=True)
+    uncertainty_results: UncertaintyResult | None = field(default=None, compare=False,
+                                                          repr=False)
 
 
 def _show(system: UnitSystem, value: float, quantity: Quantity) -> str:

@@ -10,6 +10,7 @@ flushed to disk, then renamed over it, so a failed save leaves the old file.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -19,6 +20,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
+from . import saved_run
 from .case import (
     PATH_INPUTS,
     PATH_MODELS,
@@ -45,7 +47,7 @@ _DEFAULT_TOLERANCE = 2.0 * FOOT  # [m]
 _DEFAULT_TOLERANCE_SI = 0.6  # [m]
 
 _TOP_FIELDS = {"format", "version", "title", "units", "vehicle", "path_input", "templates",
-               "occupant", "slide", "rest", "uncertainty"}
+               "occupant", "slide", "rest", "uncertainty", "uncertainty_results"}
 _VEHICLE_FIELDS = {"drag_factor", "cg_height", "initial_roll_rate", "initial_yaw_rate",
                    "scale_roll_rate", "path_model", "length", "width"}
 _OCCUPANT_FIELDS = {"chi", "rho", "phi", "lateral", "height", "chi_dot", "gamma", "portal"}
@@ -227,9 +229,16 @@ def case_from_dict(data: object, source: str | None = None) -> tuple[Case, list[
                   "may hold")
         uncertainty = None
 
+    run = None
+    if data.get(saved_run.FIELD) is not None:
+        try:
+            run = saved_run.run_from_dict(data[saved_run.FIELD], str(units))
+        except saved_run.RecordError as exc:
+            # A damaged run is no reason to refuse the case: it is derived, and Run makes it again.
+            r.warnings.append(f"{saved_run.FIELD}.{exc}; the saved Monte Carlo run is left out")
     case = Case(vehicle=vehicle, templates=tuple(templates), occupant=occupant, slide=slide,
                 rest=rest, title=title, units=str(units), path_input=path_input,
-                uncertainty=uncertainty)
+                uncertainty=uncertainty, uncertainty_results=run)
     # Every problem at once: the model's checks too, except where a value
     # only stands in for one already reported (a missing field is not also NaN).
     r.problems.extend(p for p in validate(case) if not r.covers(p.where))
@@ -450,7 +459,8 @@ def case_to_dict(case: Case) -> dict[str, Any]:
 
 
 def format_case(case: Case) -> str:
-    """The text of a ``.otm`` file: indented JSON, one template per line."""
+    """The text of a ``.otm`` file: indented JSON, one template per line,
+    and the kept Monte Carlo run (if any) last, in :func:`saved_run.format_run`'s form."""
     data = case_to_dict(case)
     rows = data.pop("templates")
     body = json.dumps(data, indent=2, ensure_ascii=False)
@@ -458,7 +468,11 @@ def format_case(case: Case) -> str:
     block = f'"templates": [\n{lines}\n  ]' if rows else '"templates": []'
     # Put the templates back after path_input, where a reader expects them.
     marker = f'"path_input": {json.dumps(data["path_input"])},'
-    return body.replace(marker, f"{marker}\n  {block},", 1) + "\n"
+    text = body.replace(marker, f"{marker}\n  {block},", 1)
+    if case.uncertainty_results is not None:
+        run = saved_run.format_run(saved_run.run_to_dict(case.uncertainty_results))
+        text = f'{text.removesuffix("}").rstrip()},\n  "{saved_run.FIELD}": {run}\n}}'
+    return text + "\n"
 
 
 def write_atomic(path: str | os.PathLike[str], write: Callable[[Any], None],
@@ -523,4 +537,5 @@ def case_digest(case: Case) -> str:
     """
     import hashlib
 
-    return hashlib.sha256(format_case(case).encode("utf-8")).hexdigest()
+    inputs = dataclasses.replace(case, uncertainty_results=None)
+    return hashlib.sha256(format_case(inputs).encode("utf-8")).hexdigest()

@@ -211,7 +211,8 @@ class UncertaintyResult:
     when none was given); no_solution_share : share of draws with no
     solution [-]; clusters : sorted by median ejection time; units : the
     case's units (for the report); keys : the block's keys; replaced : draws
-    drawn again because they were impossible cases.
+    drawn again because they were impossible cases; inputs : SHA-256 of the
+    inputs the run was made on (:func:`core.saved_run.inputs_digest`).
     Per solution of every draw (arrays of one length, SI): ``roll_numbers``
     (signed, for a histogram), ``solution_draws`` (which draw),
     ``solution_clusters`` (index into ``clusters``), ``values`` (each of
@@ -229,6 +230,7 @@ class UncertaintyResult:
     units: str = "us"
     keys: tuple[str, ...] = ()
     replaced: int = 0
+    inputs: str = ""
 
     @property
     def solution_share(self) -> float:
@@ -688,6 +690,10 @@ def run_uncertainty(case: Case, draws: int, seed: int | None = None, *,
         raise ValueError(f"seed must be a whole number ≥ 0 (is {seed!r})")
     check(case)
     specs = specs_of(case, block)
+    from .saved_run import inputs_digest  # here: saved_run builds on this module
+
+    inputs = inputs_digest(case if block is None else
+                           dataclasses.replace(case, uncertainty=dict(block)))
     _check_cancel(cancel)
     batch, replaced = draw_cases(case, draws, seed, block)
     _check_cancel(cancel)
@@ -702,27 +708,31 @@ def run_uncertainty(case: Case, draws: int, seed: int | None = None, *,
         draws=draws, seed=seed, no_solution_share=(draws - with_solution) / draws,
         clusters=tuple(clusters), roll_numbers=sol.roll_number, solution_draws=sol.draw,
         solution_clusters=labels, values=values, units=case.units,
-        keys=tuple(s.key for s in specs), replaced=replaced)
+        keys=tuple(s.key for s in specs), replaced=replaced, inputs=inputs)
 
 
 # Output --------------------------------------------------------------------
-def uncertainty_to_json(result: UncertaintyResult) -> dict[str, Any]:
-    """The ``otm uncertainty --json`` object (interfaces.md §3): SI, units in the keys."""
+def cluster_to_json(cluster: Cluster) -> dict[str, Any]:
+    """One cluster as JSON: its probability, its draws and each statistic's
+    median, 5th and 95th percentile (SI; null where not a number)."""
     def num(value: float) -> float | None:
         return float(value) if math.isfinite(value) else None
 
-    clusters = []
-    for c in result.clusters:
-        entry: dict[str, Any] = {"probability": c.probability}
-        for name in STATISTICS:
-            p = c.percentiles[name]
-            entry[name] = {"median": num(p.median), "p05": num(p.p05), "p95": num(p.p95)}
-        clusters.append(entry)
+    entry: dict[str, Any] = {"probability": cluster.probability, "draws": cluster.draws}
+    for name in STATISTICS:
+        p = cluster.percentiles[name]
+        entry[name] = {"median": num(p.median), "p05": num(p.p05), "p95": num(p.p95)}
+    return entry
+
+
+def uncertainty_to_json(result: UncertaintyResult) -> dict[str, Any]:
+    """The ``otm uncertainty --json`` object (interfaces.md §3): SI, units in the keys."""
     return {"draws": result.draws, "seed": result.seed,
-            "no_solution_share": result.no_solution_share, "clusters": clusters}
+            "no_solution_share": result.no_solution_share,
+            "clusters": [cluster_to_json(c) for c in result.clusters]}
 
 
-_ROWS: Final[tuple[tuple[str, str, Quantity, int], ...]] = (
+STATISTIC_ROWS: Final[tuple[tuple[str, str, Quantity, int], ...]] = (
     ("roll_number", "roll number", "none", 3),
     ("eject_time_s", "ejection time", "time", 3),
     ("vehicle_speed_mps", "vehicle speed", "road_speed", 1),
@@ -731,6 +741,7 @@ _ROWS: Final[tuple[tuple[str, str, Quantity, int], ...]] = (
     ("air_distance_m", "air distance", "length", 1),
     ("slide_distance_m", "slide distance", "length", 1),
 )
+"""Each of :data:`STATISTICS` with its label, quantity and the decimals shown."""
 
 REPORT_MIN_PROBABILITY: Final = 0.01
 """Clusters less likely than this are summed up in one line of the text report."""
@@ -759,7 +770,7 @@ def uncertainty_report(result: UncertaintyResult, units: str | UnitSystem | None
     for i, c in enumerate(result.clusters):
         if c.probability < REPORT_MIN_PROBABILITY:
             continue
-        for j, (name, label, quantity, decimals) in enumerate(_ROWS):
+        for j, (name, label, quantity, decimals) in enumerate(STATISTIC_ROWS):
             p = c.percentiles[name]
             unit = "roll #" if name == "roll_number" else system.label(quantity)
             values = [system.from_si(v, quantity) for v in (p.median, p.p05, p.p95)]
@@ -846,10 +857,20 @@ def run_cli(case: Case, draws: int, seed: int | None = None, as_json: bool = Fal
     Raises CaseError if the case has no uncertainty block (and ``block`` is
     not given) or the block has problems; ValueError for draws < 1.
     """
+    return cli_text(case, cli_run(case, draws, seed, block), as_json)
+
+
+def cli_run(case: Case, draws: int, seed: int | None = None,
+            block: Mapping[str, Any] | None = None) -> UncertaintyResult:
+    """The run ``otm uncertainty`` makes (errors as :func:`run_cli`)."""
     if block is None and case.uncertainty is None:
         raise CaseError([Problem("uncertainty", "the case has no uncertainty block; add one "
                                  "(see interfaces.md §3) to run a Monte Carlo")])
-    result = run_uncertainty(case, draws, seed, block=block)
+    return run_uncertainty(case, draws, seed, block=block)
+
+
+def cli_text(case: Case, result: UncertaintyResult, as_json: bool = False) -> str:
+    """What ``otm uncertainty`` prints of ``result``: text, or JSON (SI)."""
     if as_json:
         return json.dumps(uncertainty_to_json(result), indent=2) + "\n"
     lines = [case.title or "(untitled case)", "", uncertainty_report(result)]

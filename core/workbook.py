@@ -12,6 +12,8 @@ a title block naming the program, its version and the date:
 - **Solutions**: Table 2, from :data:`core.tables.SOLUTION_COLUMNS`.
 - **POR curves**: the data behind Figs 5–6 over the roll (blank where no
   ejection is admissible) and two native scatter charts.
+- **Monte Carlo** and **Monte Carlo solutions**, when the case keeps a
+  Monte Carlo run (:mod:`core.workbook_run`).
 
 :func:`read_workbook` reads such a workbook back into an equal case.
 :func:`read_templates` reads the templates of any sheet laid out like
@@ -31,6 +33,7 @@ cell (``Templates!C7``), and all of them come in one
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import io
 import itertools
@@ -69,9 +72,17 @@ from .case import (
 )
 from .casefile import FORMAT, MAX_FILE_BYTES, VERSION, case_from_dict, case_to_dict, write_atomic
 from .result import Result
+from .saved_run import RecordError
 from .tables import SOLUTION_COLUMNS, Column, template_columns
 from .text import direction_name
 from .units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
+from .workbook_run import (
+    MAX_SOLUTION_ROWS,
+    SHEET_RUN,
+    SHEET_RUN_SOLUTIONS,
+    read_run_sheets,
+    write_run_sheets,
+)
 
 PROGRAM = "OTM — Occupant Trajectory Model"
 
@@ -289,6 +300,10 @@ class _Writer:
         self._templates_sheet(book.create_sheet(SHEET_TEMPLATES))
         self._solutions_sheet(book.create_sheet(SHEET_SOLUTIONS))
         self._curves_sheet(book.create_sheet(SHEET_CURVES))
+        run = self.case.uncertainty_results
+        if run is not None:
+            write_run_sheets(self, run, book.create_sheet(SHEET_RUN),
+                             book.create_sheet(SHEET_RUN_SOLUTIONS), HEADER_ROW)
         buffer = io.BytesIO()
         book.save(buffer)
         paths = {ws.title: ws.path.lstrip("/") for ws in book.worksheets}
@@ -1317,6 +1332,18 @@ def _read_case_book(book: _Book, source: str) -> tuple[Case, list[str]]:
     notes = [_note_at_cell(w, params) for w in warns] + params.notes
     if table is not None:
         notes += table.notes
+    run_sheet = book.find(SHEET_RUN)
+    if run_sheet is not None:
+        solutions = book.find(SHEET_RUN_SOLUTIONS)
+        try:
+            run = read_run_sheets(book.rows(run_sheet), book.rows(
+                solutions, MAX_SOLUTION_ROWS + HEADER_ROW) if solutions else None,
+                HEADER_ROW, system, case.units)
+        except (RecordError, CaseError) as exc:
+            detail = exc.describe() if isinstance(exc, CaseError) else str(exc)
+            notes.append(f"{detail}; the saved Monte Carlo run is left out")
+        else:
+            case = dataclasses.replace(case, uncertainty_results=run)
     return case, notes
 
 

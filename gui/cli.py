@@ -9,6 +9,7 @@ stderr that names the file, the row or the field; never a traceback.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from collections.abc import Sequence
@@ -102,19 +103,28 @@ def _parser() -> argparse.ArgumentParser:
                        help="seed for reproducible draws (default: a new one, printed)")
     unc_p.add_argument("--json", action="store_true",
                        help="print one JSON object, SI units in the key names")
+    unc_p.add_argument("--keep", metavar="OUT",
+                       help="also write the case with this run kept in it to OUT (.otm or "
+                       ".xlsx; CASE itself to add the run to it); the application shows it")
     return parser
 
 
 def run_uncertainty(args: argparse.Namespace) -> int:
     """``otm uncertainty``: the Monte Carlo clusters as text or JSON."""
-    from core.uncertainty import run_cli
+    from core.uncertainty import cli_run, cli_text
 
     case = load(args.case, args.example)
     if args.draws < 1:
         raise UsageError("--draws must be at least 1")
     if args.seed is not None and args.seed < 0:
         raise UsageError("--seed must not be negative")
-    sys.stdout.write(run_cli(case, args.draws, args.seed, args.json))
+    out = Path(args.keep) if args.keep else None
+    if out is not None and out.suffix.lower() not in (".otm", ".xlsx"):
+        raise UsageError(f"--keep {args.keep}: the file must end in .otm or .xlsx")
+    result = cli_run(case, args.draws, args.seed)
+    sys.stdout.write(cli_text(case, result, args.json))
+    if out is not None:
+        save_case(dataclasses.replace(case, uncertainty_results=result), out)
     return 0
 
 

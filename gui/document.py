@@ -10,6 +10,7 @@ the last good result, marked stale.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from core import Case, Problem, Result, validate
+from core.uncertainty import UncertaintyResult
 
 from .solver import Solver
 
@@ -125,6 +127,15 @@ class Document(QObject):
         if after == self._case:
             return
         self.undo_stack.push(CaseChange(self, self._case, after, text, merge_key))
+
+    def keep_run(self, run: UncertaintyResult) -> None:
+        """Keep a finished Monte Carlo run with the case, as one undoable step.
+
+        The run is not an input (the case stays equal to itself), but it is
+        saved with the case, so keeping it marks the document modified.
+        """
+        after = dataclasses.replace(self._case, uncertainty_results=run)
+        self.undo_stack.push(CaseChange(self, self._case, after, "Monte Carlo run"))
 
     def replace_case(self, case: Case, path: Path | None) -> None:
         """Load another case (File › Open/New): a fresh history, clean."""

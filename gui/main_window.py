@@ -110,8 +110,9 @@ class MainWindow(QMainWindow):
         self.statusBar().addWidget(self.status, 1)
         self._build_menus()
 
-        self.uncertainty.result_ready.connect(self.plots.show_uncertainty)
+        self._bands_shown: tuple[object, bool] = (None, False)
         self.document.case_changed.connect(self._on_case_changed_for_uncertainty)
+        self._on_case_changed_for_uncertainty(self.document.case)
         self.document.result_changed.connect(self._on_result_changed)
         self.document.problems_changed.connect(self._on_problems_changed)
         self.document.path_changed.connect(self._update_title)
@@ -240,11 +241,14 @@ class MainWindow(QMainWindow):
                                          QKeySequence.StandardKey.HelpContents))
         help_menu.addAction(self._action("&About OTM", self.show_about))
 
-    def _on_case_changed_for_uncertainty(self, _case: object) -> None:
-        """Monte Carlo bands from another case stay on the plots, marked out of date."""
-        result = self.uncertainty.last_result
-        if result is not None:
-            self.plots.show_uncertainty(result, out_of_date=self.uncertainty.out_of_date)
+    def _on_case_changed_for_uncertainty(self, case: Case) -> None:
+        """The case's kept Monte Carlo run as bands on the plots; after an
+        edit of the inputs they stay, marked out of date."""
+        run = case.uncertainty_results
+        shown = (run, self.uncertainty.out_of_date)
+        if shown != self._bands_shown:
+            self._bands_shown = shown
+            self.plots.show_uncertainty(run, out_of_date=shown[1])
 
     # Document state ------------------------------------------------------------
     def _update_title(self, *_: object) -> None:

@@ -2426,21 +2426,35 @@ def method_section(report: Report) -> list[Block]:
 
 
 def uncertainty_section(report: Report) -> list[Block]:
-    """The Monte Carlo over the case's uncertainty block (none without one)."""
+    """The Monte Carlo over the case's uncertainty block (none without one):
+    the run kept with the case when it was made on these inputs, otherwise
+    a seeded run of :data:`MC_DRAWS` draws made for the report."""
     case = report.case
     if not case.uncertainty:
         return []
     from core import CaseError
+    from core.saved_run import is_current
     from core.uncertainty import baseline_candidates, run_uncertainty
 
     head: list[Block] = [PageBreak(), Anchor("uncertainty"),
                          heading("How sure: Monte Carlo over the uncertain inputs",
                                  before=0.0)]
-    try:
-        mc = run_uncertainty(case, MC_DRAWS, MC_SEED)
-    except CaseError as exc:
-        return [*head, Paragraph("The case's uncertainty block cannot be used: "
-                                 + "; ".join(str(p) for p in exc.problems))]
+    kept = case.uncertainty_results
+    if kept is not None and is_current(case):
+        mc = kept
+        origin = (f"{mc.draws:,} variants of the case were drawn (seed {mc.seed}, the run "
+                  "kept with the case; the same seed gives these numbers again)")
+    else:
+        try:
+            mc = run_uncertainty(case, MC_DRAWS, MC_SEED)
+        except CaseError as exc:
+            return [*head, Paragraph("The case's uncertainty block cannot be used: "
+                                     + "; ".join(str(p) for p in exc.problems))]
+        origin = (f"{MC_DRAWS:,} variants of the case were drawn (seed {MC_SEED}, so the "
+                  "same case always gives these numbers)")
+        if kept is not None:
+            origin += (f"; the run kept with the case ({kept.draws:,} draws, seed "
+                       f"{kept.seed}) was made on other inputs and is not shown")
     keys = ", ".join(case.uncertainty)
     rows = []
     road, length = report.unit("road_speed"), report.unit("length")
@@ -2470,8 +2484,7 @@ def uncertainty_section(report: Report) -> list[Block]:
                   stretch=True)
     return [
         *head,
-        Paragraph(f"{MC_DRAWS} variants of the case were drawn (seed {MC_SEED}, so the "
-                  f"same case always gives these numbers) from the distributions of its "
+        Paragraph(f"{origin}, from the distributions of its "
                   f"uncertainty block ({keys}); each was solved as the case itself. "
                   f"{100 * mc.solution_share:.1f} % of the draws have a solution, "
                   f"{100 * mc.no_solution_share:.1f} % have none. Solutions of different "

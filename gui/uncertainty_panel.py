@@ -53,6 +53,7 @@ from PySide6.QtWidgets import (
 from core import Case, CaseError, Problem, Result
 from core.casefile import read_example
 from core.edit import get_field
+from core.saved_run import is_current
 from core.tables import SOLUTION_COLUMNS, Column, format_number
 from core.uncertainty import (
     DISTRIBUTIONS,
@@ -377,11 +378,10 @@ class UncertaintyPanel(QWidget):
         super().__init__(parent)
         self.document = document
         self.selection = selection
-        self.last_result: UncertaintyResult | None = None
-        self.result_case: Case | None = None
+        self._shown_run: UncertaintyResult | None = None
+        self._currency: tuple[Case | None, bool] = (None, True)
         self.state = "idle"
         """"idle", "running", "cancelling", "cancelled", "done" or "failed"."""
-        self._run_case: Case | None = None
         self._run_id = 0
         self._cancel_event: threading.Event | None = None
         self._thread: threading.Thread | None = None
@@ -714,7 +714,10 @@ class UncertaintyPanel(QWidget):
             self._fill_table()
         self._show_problems()
         self._update_buttons()
-        self._update_out_of_date()
+        if case.uncertainty_results is not self._shown_run:
+            self._show_result()
+        else:
+            self._update_out_of_date()
 
     def _fill_table(self) -> None:
         case, system = self.document.case, self.system
@@ -898,7 +901,6 @@ class UncertaintyPanel(QWidget):
         run_id = self._run_id
         cancel = threading.Event()
         self._cancel_event = cancel
-        self._run_case = case
         self.progress.setRange(0, draws)
         self.progress.setValue(0)
         self.progress.setFormat("%v / %m draws")
@@ -958,11 +960,9 @@ class UncertaintyPanel(QWidget):
     def _on_run_finished(self, run_id: int, result: UncertaintyResult) -> None:
         if run_id != self._run_id:
             return
-        self.last_result = result
-        self.result_case = self._run_case
         self.progress.setValue(self.progress.maximum())
         self._set_state("done")
-        self._show_result()
+        self.document.keep_run(result)  # shows it, through case_changed
         self.result_ready.emit(result)
 
     def _on_run_cancelled(self, run_id: int) -> None:
@@ -980,17 +980,26 @@ class UncertaintyPanel(QWidget):
         self.problems_label.show()
 
     # Showing the result -------------------------------------------------------------
+    @property
+    def last_result(self) -> UncertaintyResult | None:
+        """The Monte Carlo run the case keeps (None before the first run)."""
+        return self.document.case.uncertainty_results
+
     def _update_out_of_date(self) -> None:
-        stale = self.last_result is not None and self.result_case != self.document.case
-        self.out_of_date_mark.setVisible(stale)
+        self.out_of_date_mark.setVisible(self.out_of_date)
 
     @property
     def out_of_date(self) -> bool:
-        """True when the shown result was run on another case than the document's."""
-        return self.last_result is not None and self.result_case != self.document.case
+        """True when the case keeps a run made on other inputs than it has now."""
+        case = self.document.case
+        if case.uncertainty_results is None:
+            return False
+        if self._currency[0] is not case:  # one digest per case, not one per asker
+            self._currency = (case, is_current(case))
+        return not self._currency[1]
 
     def _show_result(self) -> None:
-        result = self.last_result
+        result = self._shown_run = self.last_result
         self._update_out_of_date()
         if result is None:
             self.summary_label.setText("No run yet: set the uncertain inputs, then Run.")

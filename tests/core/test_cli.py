@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from core import save_case
+from core import load_case, save_case
 from core.casefile import read_example
 from core.units import FOOT, G
 from gui.cli import EXIT_USER_ERROR, main
@@ -409,3 +409,24 @@ def test_uncertainty_without_a_block_is_a_user_error(tmp_path: Path,
     assert "uncertainty" in err
     assert "Traceback" not in err
     assert main(["uncertainty", "--example", "--draws", "0"]) == 2
+
+
+def test_uncertainty_keep_writes_the_case_with_its_run(tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """--keep writes the case with the run in it; the file reads back with it, current."""
+    from core.saved_run import is_current
+
+    out = tmp_path / "kept.otm"
+    assert main(["uncertainty", "--example", "--draws", "120", "--seed", "3", "--json",
+                 "--keep", str(out)]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    case = load_case(out)
+    run = case.uncertainty_results
+    assert run is not None
+    assert (run.draws, run.seed) == (120, 3)
+    assert is_current(case)
+    assert [c.probability for c in run.clusters] == \
+        [c["probability"] for c in printed["clusters"]]
+    assert main(["uncertainty", "--example", "--draws", "10", "--keep",
+                 str(tmp_path / "kept.pdf")]) == 2
+    assert "--keep" in capsys.readouterr().err

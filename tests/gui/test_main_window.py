@@ -9,7 +9,7 @@ import pytest
 from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QMessageBox
 
-from core import load_case
+from core import edit, load_case
 from core.edit import set_field
 from gui.main_window import MainWindow
 
@@ -297,3 +297,33 @@ def test_a_monte_carlo_run_draws_bands_on_the_plots(window, qtbot):
     view = window.menuBar().actions()[2].menu()
     assert window.plots.baseline_action in view.actions()
     assert window.uncertainty_dock.toggleViewAction() in view.actions()
+
+
+def test_a_saved_run_comes_back_with_the_case(window, qtbot, tmp_path):
+    """Run, save, open again: the same run in the panel and on the plots, current."""
+    panel = window.uncertainty
+    panel.draws_box.setValue(200)
+    panel.seed_box.setValue(11)
+    with qtbot.waitSignal(panel.result_ready, timeout=60_000):
+        panel.run_button.click()
+    assert window.document.modified
+    path = tmp_path / "with_run.otm"
+    assert window._write(path)
+    assert not window.document.modified
+    clusters = len(panel.last_result.clusters)
+    window.new_file()
+    assert panel.last_result is None
+    assert window.plots.uncertainty_result is None
+    assert window.open_path(path)
+    run = panel.last_result
+    assert run is not None
+    assert (run.draws, run.seed) == (200, 11)
+    assert not panel.out_of_date
+    assert window.plots.uncertainty_result is run
+    shown = [b for b in window.plots.uncertainty_bands["lateral"] if b.isVisible()]
+    assert len(shown) == clusters
+    case = window.document.case
+    window.document.edit(edit.set_field(case, "rest.y", case.rest.y + 1.0), "rest y")
+    legend = window.plots.legends["longitudinal"]
+    assert "out of date" in legend.getLabel(window.plots.uncertainty_legend_samples[
+        "longitudinal"]).text

@@ -338,3 +338,42 @@ def test_the_baseline_toggle_shows_the_longitudinal_candidates_and_bands(qtbot, 
     assert not any(b.isVisible() for b in bands)
     assert plots.baseline_label.isHidden()
     assert legend.getLabel(plots.baseline_markers) is None
+
+
+# Keeping the run with the case ------------------------------------------------------
+def test_a_finished_run_is_kept_with_the_case_as_one_undoable_step(qtbot, panel, document):
+    before, steps = document.case, document.undo_stack.count()
+    assert not document.modified
+    result = _run(qtbot, panel, 150, seed=4)
+    assert document.case.uncertainty_results is result
+    assert document.case == before  # not an input: the solve is the same
+    assert document.modified  # but it is saved with the case
+    assert document.undo_stack.count() == steps + 1
+    assert document.undo_stack.undoText() == "Monte Carlo run"
+    document.undo_stack.undo()
+    assert panel.last_result is None
+    assert "No run yet" in panel.summary_label.text()
+    assert panel.clusters_table.rowCount() == 0
+    assert not document.modified
+    document.undo_stack.redo()
+    assert panel.last_result is result
+    assert panel.clusters_table.rowCount() == len(result.clusters)
+    assert "150 draws (seed 4)" in panel.summary_label.text()
+
+
+def test_a_case_opened_with_a_run_shows_it(qtbot, document, selection, mc_result):
+    """A run read from a file shows without a new run; once the inputs change it
+    is marked out of date, and it is kept until the next run replaces it."""
+    case = dataclasses.replace(read_example()[0], uncertainty_results=mc_result)
+    document.replace_case(case, None)
+    panel = UncertaintyPanel(document, selection)
+    qtbot.addWidget(panel)
+    assert panel.last_result is mc_result
+    assert "300 draws (seed 1)" in panel.summary_label.text()
+    assert panel.clusters_table.rowCount() == len(mc_result.clusters)
+    assert not panel.out_of_date
+    moved = edit.set_field(document.case, "vehicle.cg_height", document.case.vehicle.cg_height
+                           + 0.1)
+    document.edit(moved, "cg height")
+    assert panel.out_of_date
+    assert panel.last_result is mc_result

@@ -1,0 +1,229 @@
+"""A Monte Carlo run kept with its case: the ``uncertainty_results`` field.
+
+A case file (and an OTM workbook) may carry the last run of the case's
+uncertainty block, so that a saved case shows, and reports, the run its
+author made. The field is an extension of interfaces.md §1; the record is SI
+with the units in the key names, like ``otm uncertainty --json``:
+
+```json
+"uncertainty_results": {
+  "inputs_sha256": "<inputs_digest of the case the run was made on>",
+  "draws": 10000, "seed": 1, "no_solution_share": 0.134, "replaced": 0,
+  "keys": ["vehicle.drag_factor", "..."],
+  "clusters": [{"probability": 0.624, "draws": 6240,
+                "roll_number": {"median": -1.95, "p05": -2.01, "p95": -1.90}, "...": {}}],
+  "solutions": {"draw": [0, 0, 1], "cluster": [0, 1, 0],
+                "roll_number": [-1.946, -3.653, -1.951]}
+}
+```
+
+``solutions`` lists every solution of every draw (which draw, which
+cluster, its signed roll number to 1e-6 roll): what the histogram needs.
+The per-solution values of the other quantities are not kept; a loaded run
+has an empty ``values`` mapping. The seed and the case reproduce them.
+
+A run belongs to the inputs it was made on, not to the case object: it is
+*current* when ``inputs_sha256`` equals :func:`inputs_digest` of the case
+it is kept with; an edited case keeps its run, marked out of date.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+from collections.abc import Mapping
+from typing import Any, Final
+
+import numpy as np
+
+from .case import Case
+from .uncertainty import (
+    STATISTICS,
+    Cluster,
+    Percentiles,
+    UncertaintyResult,
+    cluster_to_json,
+    convert_block,
+)
+
+FIELD: Final = "uncertainty_results"
+"""The case file's key of the record."""
+
+ROLL_DECIMALS: Final = 6
+"""Decimals [roll numbers] of each solution's roll number in the record."""
+
+_DIGEST_DIGITS: Final = 12
+"""Significant digits of every number :func:`inputs_digest` hashes: a case
+switched to SI and back hashes the same although its block's numbers went
+through two conversions."""
+
+
+class RecordError(ValueError):
+    """A record that cannot be read; the message names the field."""
+
+
+# The inputs a run was made on ------------------------------------------------------
+def _rounded(value: Any) -> Any:
+    if isinstance(value, float):
+        return float(f"{value:.{_DIGEST_DIGITS}g}") if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_rounded(v) for v in value]
+    return value
+
+
+def inputs_digest(case: Case) -> str:
+    """SHA-256 (hex) of what a Monte Carlo run depends on: the case's inputs
+    and its uncertainty block, in SI whatever the case's units, without its
+    kept run. Equal for a case and the same case shown in other units."""
+    from .casefile import case_to_dict
+
+    block = convert_block(case.uncertainty, case.units, "si") if case.uncertainty else None
+    si = dataclasses.replace(case, units="si", uncertainty=block, uncertainty_results=None)
+    data = _rounded(case_to_dict(si))
+    text = json.dumps(data, sort_keys=True, ensure_ascii=False, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def is_current(case: Case) -> bool:
+    """True when ``case`` keeps a run made on its inputs as they are now."""
+    run = case.uncertainty_results
+    return run is not None and run.inputs == inputs_digest(case)
+
+
+# Writing -------------------------------------------------------------------------
+def run_to_dict(result: UncertaintyResult) -> dict[str, Any]:
+    """The record of ``result`` as the case file keeps it (JSON-able, SI)."""
+    rolls = np.round(np.asarray(result.roll_numbers, dtype=float), ROLL_DECIMALS)
+    return {
+        "inputs_sha256": result.inputs,
+        "draws": result.draws,
+        "seed": result.seed,
+        "no_solution_share": result.no_solution_share,
+        "replaced": result.replaced,
+        "keys": list(result.keys),
+        "clusters": [cluster_to_json(c) for c in result.clusters],
+        "solutions": {
+            "draw": [int(d) for d in result.solution_draws],
+            "cluster": [int(c) for c in result.solution_clusters],
+            "roll_number": [float(r) for r in rolls],
+        },
+    }
+
+
+def format_run(record: Mapping[str, Any], indent: str = "  ") -> str:
+    """The record as indented JSON text with one cluster per line and each
+    solution array on one line (a 10,000-draw run stays a few hundred kB of
+    short lines instead of 60,000 lines)."""
+    inner = indent * 2
+    lines = []
+    for key, value in record.items():
+        if key == "clusters":
+            rows = ",\n".join(f"{inner}{indent}{json.dumps(c, ensure_ascii=False)}"
+                              for c in value)
+            text = f"[\n{rows}\n{inner}]" if value else "[]"
+        elif key == "solutions":
+            rows = ",\n".join(f"{inner}{indent}{json.dumps(k)}: {json.dumps(v)}"
+                              for k, v in value.items())
+            text = f"{{\n{rows}\n{inner}}}"
+        else:
+            text = json.dumps(value, ensure_ascii=False)
+        lines.append(f"{inner}{json.dumps(key)}: {text}")
+    return "{\n" + ",\n".join(lines) + f"\n{indent}}}"
+
+
+# Reading -------------------------------------------------------------------------
+def _whole(data: Mapping[str, Any], key: str, least: int) -> int:
+    value = data.get(key)
+    if isinstance(value, bool) or not isinstance(value, int) or value < least:
+        raise RecordError(f"{key}: {value!r} is not a whole number ≥ {least}")
+    return value
+
+
+def _share(value: object, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) \
+            or not 0.0 <= value <= 1.0:
+        raise RecordError(f"{where}: {value!r} is not a share between 0 and 1")
+    return float(value)
+
+
+def _stat(value: object, where: str) -> float:
+    if value is None:
+        return math.nan
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise RecordError(f"{where}: {value!r} is not a number")
+    return float(value)
+
+
+def _cluster(entry: object, where: str, draws: int) -> Cluster:
+    if not isinstance(entry, dict):
+        raise RecordError(f"{where}: must be an object")
+    probability = _share(entry.get("probability"), f"{where}.probability")
+    count = entry.get("draws")
+    if count is None:
+        count = round(probability * draws)
+    if isinstance(count, bool) or not isinstance(count, int) or not 0 <= count <= draws:
+        raise RecordError(f"{where}.draws: {count!r} is not a whole number of draws "
+                          f"between 0 and {draws}")
+    percentiles = {}
+    for name in STATISTICS:
+        p = entry.get(name)
+        if not isinstance(p, dict):
+            raise RecordError(f"{where}.{name}: is missing")
+        percentiles[name] = Percentiles(*(_stat(p.get(k), f"{where}.{name}.{k}")
+                                          for k in ("median", "p05", "p95")))
+    return Cluster(probability=probability, draws=count, percentiles=percentiles)
+
+
+def _array(data: Mapping[str, Any], key: str, whole: bool) -> np.ndarray:
+    values = data.get(key)
+    kinds: tuple[type, ...] = (int,) if whole else (int, float)
+    if not isinstance(values, list) or not all(
+            isinstance(v, kinds) and not isinstance(v, bool) for v in values):
+        what = "whole numbers" if whole else "numbers"
+        raise RecordError(f"solutions.{key}: must be a list of {what}")
+    return np.asarray(values, dtype=np.intp if whole else float).reshape(-1)
+
+
+def run_from_dict(data: object, units: str = "us") -> UncertaintyResult:
+    """The run a record describes; RecordError names the first field that is wrong.
+
+    ``units`` is the case's (the result shows itself in them).
+    """
+    if not isinstance(data, dict):
+        raise RecordError("must be an object {...}")
+    digest = data.get("inputs_sha256")
+    if not isinstance(digest, str):
+        raise RecordError("inputs_sha256: is missing")
+    draws = _whole(data, "draws", 1)
+    seed = _whole(data, "seed", 0)
+    replaced = _whole(data, "replaced", 0) if "replaced" in data else 0
+    none = _share(data.get("no_solution_share"), "no_solution_share")
+    keys = data.get("keys", [])
+    if not isinstance(keys, list) or not all(isinstance(k, str) for k in keys):
+        raise RecordError("keys: must be a list of input names")
+    raw = data.get("clusters")
+    if not isinstance(raw, list):
+        raise RecordError("clusters: must be a list")
+    clusters = tuple(_cluster(c, f"clusters[{i}]", draws) for i, c in enumerate(raw))
+    sol = data.get("solutions")
+    if not isinstance(sol, dict):
+        raise RecordError("solutions: is missing")
+    draw = _array(sol, "draw", whole=True)
+    cluster = _array(sol, "cluster", whole=True)
+    rolls = _array(sol, "roll_number", whole=False)
+    if not draw.size == cluster.size == rolls.size:
+        raise RecordError("solutions: draw, cluster and roll_number differ in length")
+    if draw.size and (draw.min() < 0 or draw.max() >= draws):
+        raise RecordError(f"solutions.draw: a draw outside 0 to {draws - 1}")
+    if cluster.size and (cluster.min() < 0 or cluster.max() >= len(clusters)):
+        raise RecordError(f"solutions.cluster: a cluster outside 0 to {len(clusters) - 1}")
+    if not np.isfinite(rolls).all():
+        raise RecordError("solutions.roll_number: holds a value that is not a number")
+    return UncertaintyResult(
+        draws=draws, seed=seed, no_solution_share=none, clusters=clusters,
+        roll_numbers=rolls, solution_draws=draw, solution_clusters=cluster, values={},
+        units=units, keys=tuple(keys), replaced=replaced, inputs=digest)
