@@ -105,7 +105,7 @@ def run_to_dict(result: UncertaintyResult) -> dict[str, Any]:
         "no_solution_share": result.no_solution_share,
         "replaced": result.replaced,
         "keys": list(result.keys),
-        "clusters": [cluster_to_json(c) for c in result.clusters],
+        "clusters": [cluster_to_json(c, with_draws=True) for c in result.clusters],
         "solutions": {
             "draw": [int(d) for d in result.solution_draws],
             "cluster": [int(c) for c in result.solution_clusters],

@@ -712,13 +712,16 @@ def run_uncertainty(case: Case, draws: int, seed: int | None = None, *,
 
 
 # Output --------------------------------------------------------------------
-def cluster_to_json(cluster: Cluster) -> dict[str, Any]:
-    """One cluster as JSON: its probability, its draws and each statistic's
-    median, 5th and 95th percentile (SI; null where not a number)."""
+def cluster_to_json(cluster: Cluster, with_draws: bool = False) -> dict[str, Any]:
+    """One cluster as JSON: its probability (and with ``with_draws`` its
+    number of draws) and each statistic's median, 5th and 95th percentile
+    (SI; null where not a number)."""
     def num(value: float) -> float | None:
         return float(value) if math.isfinite(value) else None
 
-    entry: dict[str, Any] = {"probability": cluster.probability, "draws": cluster.draws}
+    entry: dict[str, Any] = {"probability": cluster.probability}
+    if with_draws:
+        entry["draws"] = cluster.draws
     for name in STATISTICS:
         p = cluster.percentiles[name]
         entry[name] = {"median": num(p.median), "p05": num(p.p05), "p95": num(p.p95)}

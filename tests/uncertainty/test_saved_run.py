@@ -80,7 +80,9 @@ def test_the_record_is_the_json_of_the_run_plus_its_solutions(kept, run):
     data = json.loads(format_case(kept))[FIELD]
     assert {k: data[k] for k in ("draws", "seed", "no_solution_share")} == \
         {k: v for k, v in uncertainty_to_json(run).items() if k != "clusters"}
-    assert data["clusters"] == uncertainty_to_json(run)["clusters"]
+    assert [{k: v for k, v in c.items() if k != "draws"} for c in data["clusters"]] == \
+        uncertainty_to_json(run)["clusters"]
+    assert [c["draws"] for c in data["clusters"]] == [c.draws for c in run.clusters]
     assert len(data["solutions"]["draw"]) == run.roll_numbers.size
 
 
