@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
+import math
+from typing import Final
+
+import numpy as np
 import pyqtgraph as pg
+from numpy.typing import ArrayLike
+
+Span = tuple[float, float]
 
 
 def settle(*views: pg.PlotWidget | pg.ViewBox) -> None:
@@ -15,3 +22,68 @@ def settle(*views: pg.PlotWidget | pg.ViewBox) -> None:
     for view in views:
         box = view.getViewBox() if isinstance(view, pg.PlotWidget) else view
         box.prepareForPaint()
+
+
+def span(*values: ArrayLike) -> Span | None:
+    """Smallest and largest finite value over all of ``values`` (None if there is none)."""
+    lo, hi = math.inf, -math.inf
+    for v in values:
+        a = np.asarray(v, dtype=float).ravel()
+        if a.size == 0:
+            continue
+        if np.isnan(a).all():
+            continue
+        a_lo, a_hi = float(np.nanmin(a)), float(np.nanmax(a))
+        if math.isfinite(a_lo):
+            lo = min(lo, a_lo)
+        if math.isfinite(a_hi):
+            hi = max(hi, a_hi)
+    return (lo, hi) if lo <= hi else None
+
+
+class RangeFrame:
+    """An invisible item that alone decides its view's auto-range.
+
+    The drawn items are added with ``ignoreBounds=True``, so new data does not
+    make pyqtgraph measure every curve again before each paint; the owner
+    gives :meth:`fit` the span of what it drew. The frame moves only when the
+    data leave it or shrink well inside it, so while a value is edited the
+    axes stand still (and their ticks are not laid out again). Zoom, pan and
+    the view's "A" button work as for any item: auto-range follows the frame.
+    """
+
+    SLACK: Final = 0.02
+    """A new frame leaves this share of the data's span free on each side."""
+
+    FILL: Final = 0.75
+    """The frame moves when the data fill less than this share of it."""
+
+    def __init__(self, box: pg.ViewBox) -> None:
+        # A curve with no pen draws nothing but has bounds (a PlotDataItem without
+        # pen and symbol would have none).
+        self.item = pg.PlotCurveItem(pen=pg.mkPen(None))
+        box.addItem(self.item)
+        self.x: Span | None = None
+        self.y: Span | None = None
+
+    @classmethod
+    def _moved(cls, shown: Span | None, data: Span | None) -> Span | None:
+        if data is None:
+            return shown
+        lo, hi = data
+        width = hi - lo
+        if width <= 0.0:
+            width = max(abs(lo) * 0.1, 1.0)
+            lo, hi = lo - width / 2, hi + width / 2
+        if shown is not None and shown[0] <= lo and hi <= shown[1] \
+                and width >= cls.FILL * (shown[1] - shown[0]):
+            return shown
+        return lo - cls.SLACK * width, hi + cls.SLACK * width
+
+    def fit(self, x: Span | None, y: Span | None) -> None:
+        """Make sure the view's auto-range shows ``x`` and ``y`` (spans of the data)."""
+        new_x, new_y = self._moved(self.x, x), self._moved(self.y, y)
+        if (new_x, new_y) == (self.x, self.y) or new_x is None or new_y is None:
+            return
+        self.x, self.y = new_x, new_y
+        self.item.setData(list(new_x), list(new_y))

@@ -36,7 +36,7 @@ from core.uncertainty import UncertaintyResult, baseline_candidates
 from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
-from .pgutil import settle
+from .pgutil import RangeFrame, settle, span
 from .selection import Selection
 
 FloatArray = NDArray[np.float64]
@@ -322,6 +322,10 @@ class PlotsPanel(QWidget):
             widget.installEventFilter(self)
 
         self._build_baseline()
+        # Every item above ignores its bounds: these decide each view's range.
+        self.frames = {name: RangeFrame(self.plots[name].getPlotItem().vb)
+                       for name in PLOT_NAMES}
+        self.frames["yaw_rate"] = RangeFrame(self.yaw_rate_view)
 
         layout = QVBoxLayout(self)
         layout.setContentsMargins(2, 2, 2, 2)
@@ -382,9 +386,9 @@ class PlotsPanel(QWidget):
         item = pg.PlotDataItem(pen=trace.pen, name=trace.label, connect="finite",
                                antialias=True, autoDownsampleFactor=2.0)
         if view is None:
-            self.plots[name].getPlotItem().addItem(item)
+            self.plots[name].getPlotItem().addItem(item, ignoreBounds=True)
         else:
-            view.addItem(item)
+            view.addItem(item, ignoreBounds=True)
             self.legends[name].addItem(item, trace.label)
         item.setClipToView(True)  # after addItem, which sets the plot's own modes
         item.setDownsampling(auto=True, method="subsample")
@@ -397,9 +401,9 @@ class PlotsPanel(QWidget):
                                symbolPen=pg.mkPen(INK, width=1), symbolBrush=pg.mkBrush(colour),
                                antialias=True)
         if view is None:
-            self.plots[name].getPlotItem().addItem(item)
+            self.plots[name].getPlotItem().addItem(item, ignoreBounds=True)
         else:
-            view.addItem(item)
+            view.addItem(item, ignoreBounds=True)
             self.legends[name].addItem(item, label)
         self.curves[name][key] = item
         return item
@@ -429,12 +433,12 @@ class PlotsPanel(QWidget):
         for trace in LINE_TRACES[name]:
             self._line(name, trace)
         rest = pg.PlotDataItem(pen=REST_PEN, name="actual POR", antialias=True)
-        self.plots[name].getPlotItem().addItem(rest)
+        self.plots[name].getPlotItem().addItem(rest, ignoreBounds=True)
         self.curves[name]["rest"] = rest
         candidates = pg.ScatterPlotItem(symbol="o", size=8, pen=pg.mkPen(INK, width=1.2),
                                         brush=pg.mkBrush(255, 255, 255, 0), name="candidates",
                                         antialias=True)
-        self.plots[name].getPlotItem().addItem(candidates)
+        self.plots[name].getPlotItem().addItem(candidates, ignoreBounds=True)
         self.candidate_markers[name] = candidates
         solutions = pg.ScatterPlotItem(symbol="star", size=SOLUTION_SIZE,
                                        pen=pg.mkPen(INK, width=1.2), brush=pg.mkBrush(ORANGE),
@@ -442,7 +446,7 @@ class PlotsPanel(QWidget):
                                        hoverPen=pg.mkPen(CURSOR, width=2), antialias=True)
         solutions.setZValue(20)
         solutions.sigClicked.connect(self._on_solution_clicked)
-        self.plots[name].getPlotItem().addItem(solutions)
+        self.plots[name].getPlotItem().addItem(solutions, ignoreBounds=True)
         self.solution_markers[name] = solutions
 
     def _build_cursor(self, name: str) -> None:
@@ -605,26 +609,33 @@ class PlotsPanel(QWidget):
         self._monotonic = bool(np.all(np.diff(self._roll) >= 0.0))
         x = self._roll
         self._hover = {name: [] for name in PLOT_NAMES}
+        drawn: dict[str, list[FloatArray]] = {name: [] for name in self.frames}
         for name, traces in LINE_TRACES.items():
             for trace in traces:
                 y = np.asarray(getattr(curves, trace.key), dtype=float) / system.factor(
                     trace.quantity)
                 self.curves[name][trace.key].setData(x, y, connect="finite")
                 self._hover[name].append((trace.label, trace.quantity, y))
+                drawn["yaw_rate" if trace is YAW_RATE_TRACE else name].append(y)
 
         rows = result.templates
         tx = np.array([abs(r.roll_number) for r in rows], dtype=float)
         rate = system.factor("rate")
         angle = system.factor("angle")
-        self.curves["roll_rate"]["templates"].setData(
-            tx, np.array([r.roll_rate for r in rows], dtype=float) / rate)
-        self.curves["yaw"]["templates"].setData(
-            tx, np.array([r.yaw for r in rows], dtype=float) / angle)
-        self.curves["yaw"]["templates_rate"].setData(
-            tx, np.array([r.yaw_rate for r in rows], dtype=float) / rate)
-        kappa = result.vehicle.roll_rate_scale
-        self.legends["roll_rate"].getLabel(self.curves["roll_rate"]["roll_rate"]).setText(
-            f"roll rate, interpolated × κ = {kappa:.4f}")
+        at_templates = {
+            "roll_rate": np.array([r.roll_rate for r in rows], dtype=float) / rate,
+            "yaw": np.array([r.yaw for r in rows], dtype=float) / angle,
+            "yaw_rate": np.array([r.yaw_rate for r in rows], dtype=float) / rate,
+        }
+        self.curves["roll_rate"]["templates"].setData(tx, at_templates["roll_rate"])
+        self.curves["yaw"]["templates"].setData(tx, at_templates["yaw"])
+        self.curves["yaw"]["templates_rate"].setData(tx, at_templates["yaw_rate"])
+        for name, values in at_templates.items():
+            drawn[name].append(values)
+        kappa_text = f"roll rate, interpolated × κ = {result.vehicle.roll_rate_scale:.4f}"
+        kappa_label = self.legends["roll_rate"].getLabel(self.curves["roll_rate"]["roll_rate"])
+        if kappa_label.text != kappa_text:  # a new text lays the legend out again
+            kappa_label.setText(kappa_text)
 
         length = system.factor("length")
         end = float(np.nanmax(x)) if x.size else 1.0
@@ -637,6 +648,12 @@ class PlotsPanel(QWidget):
             self.candidate_markers[name].setData(
                 [abs(c.roll_number) for c in candidates[name]],
                 [por] * len(candidates[name]))
+            drawn[name].append(np.array([por]))
+        drawn["longitudinal"].append(np.array([s.rest_x for s in result.solutions]) / length)
+        drawn["lateral"].append(np.array([s.rest_y for s in result.solutions]) / length)
+        roll_span = span(x, tx, [0.0])
+        for name, frame in self.frames.items():
+            frame.fit(roll_span, span(*drawn[name]))
         self._draw_solutions()
         self._draw_labels()
         self._draw_baseline()

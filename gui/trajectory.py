@@ -29,7 +29,7 @@ from core.tables import SOLUTION_COLUMNS, columns
 from core.units import UnitSystem
 
 from .document import Document
-from .pgutil import settle
+from .pgutil import RangeFrame, Span, settle, span
 from .selection import Selection
 from .solutions_table import display_units
 
@@ -79,6 +79,14 @@ def circle(x: float, y: float, radius: float, points: int = 73) -> tuple[FloatAr
     return x + radius * np.cos(a), y + radius * np.sin(a)
 
 
+def _curve(plot: pg.PlotWidget, x: list[float], y: list[float], **opts: object
+           ) -> pg.PlotDataItem:
+    """A PlotDataItem on ``plot`` that its range frame, not its bounds, keeps in view."""
+    item = pg.PlotDataItem(x, y, **opts)
+    plot.getPlotItem().addItem(item, ignoreBounds=True)
+    return item
+
+
 def _pen(color: tuple[int, int, int], width: float = 1.5,
          style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> object:
     return pg.mkPen(color=color, width=width, style=style)
@@ -102,6 +110,7 @@ class TrajectoryPanel(QWidget):
         self.ejection: Ejection | None = None
         self._system: UnitSystem = display_units(document)
         self._label_unit = ""
+        self._scene_span: tuple[Span | None, Span | None] = (None, None)
 
         self.title = QLabel()
         self.title.setObjectName("trajectoryTitle")
@@ -111,6 +120,8 @@ class TrajectoryPanel(QWidget):
         self.side = self._plot()
         self._build_top_items()
         self._build_side_items()
+        self.frames = {"top": RangeFrame(self.top.getViewBox()),
+                       "side": RangeFrame(self.side.getViewBox())}
         self.numbers_box, self.numbers = self._build_numbers()
 
         self.splitter = QSplitter(Qt.Orientation.Vertical)
@@ -156,41 +167,41 @@ class TrajectoryPanel(QWidget):
                                     pen=(200, 200, 200), labelTextColor=(40, 40, 40),
                                     labelTextSize="7pt", colCount=2, verSpacing=-6,
                                     horSpacing=8)
-        self.path_item = top.plot([], [], pen=_pen((150, 150, 150), 1.0),
+        self.path_item = _curve(top, [], [], pen=_pen((150, 150, 150), 1.0),
                                   name="vehicle path (model)")
-        self.templates_item = top.plot([], [], pen=None, symbol="o", symbolSize=4,
+        self.templates_item = _curve(top, [], [], pen=None, symbol="o", symbolSize=4,
                                        symbolPen=None, symbolBrush=(40, 40, 40),
                                        name="templates")
         self.template_labels: list[pg.TextItem] = []
         self.outline_items = {
-            "trip": top.plot([], [], pen=_pen(GREY, 1.0), connect="finite",
+            "trip": _curve(top, [], [], pen=_pen(GREY, 1.0), connect="finite",
                              name="vehicle at trip"),
-            "ejection": top.plot([], [], pen=_pen(BLUE, 2.0), connect="finite",
+            "ejection": _curve(top, [], [], pen=_pen(BLUE, 2.0), connect="finite",
                                  name="vehicle at ejection"),
-            "rest": top.plot([], [], pen=_pen(GREY, 1.0, Qt.PenStyle.DashLine),
+            "rest": _curve(top, [], [], pen=_pen(GREY, 1.0, Qt.PenStyle.DashLine),
                              connect="finite", name="vehicle at rest"),
         }
-        self.flight_item = top.plot([], [], pen=_pen(RED, 2.0), name="flight", antialias=True)
-        self.slide_item = top.plot([], [], pen=_pen(ORANGE, 2.0, Qt.PenStyle.DashLine),
+        self.flight_item = _curve(top, [], [], pen=_pen(RED, 2.0), name="flight", antialias=True)
+        self.slide_item = _curve(top, [], [], pen=_pen(ORANGE, 2.0, Qt.PenStyle.DashLine),
                                    name="slide (μ*)")
-        self.computed_rest_item = top.plot([], [], pen=None, symbol="x", symbolSize=9,
+        self.computed_rest_item = _curve(top, [], [], pen=None, symbol="x", symbolSize=9,
                                            symbolPen=_pen(RED, 1.5), symbolBrush=None,
                                            name="computed POR")
-        self.actual_rest_item = top.plot([], [], pen=None, symbol="+", symbolSize=11,
+        self.actual_rest_item = _curve(top, [], [], pen=None, symbol="+", symbolSize=11,
                                          symbolPen=_pen(GREEN, 1.5), symbolBrush=None,
                                          name="actual POR")
-        self.tolerance_item = top.plot([], [], pen=_pen(GREEN, 1.0, Qt.PenStyle.DotLine),
+        self.tolerance_item = _curve(top, [], [], pen=_pen(GREEN, 1.0, Qt.PenStyle.DotLine),
                                        antialias=True)
 
     def _build_side_items(self) -> None:
         side = self.side
-        self.ground_item = side.plot([], [], pen=_pen((160, 160, 160), 1.0))
-        self.side_flight_item = side.plot([], [], pen=_pen(RED, 2.0), antialias=True)
-        self.side_slide_item = side.plot([], [], pen=_pen(ORANGE, 3.0))
-        self.max_height_item = side.plot([], [], pen=_pen(BLUE, 1.0, Qt.PenStyle.DashLine))
+        self.ground_item = _curve(side, [], [], pen=_pen((160, 160, 160), 1.0))
+        self.side_flight_item = _curve(side, [], [], pen=_pen(RED, 2.0), antialias=True)
+        self.side_slide_item = _curve(side, [], [], pen=_pen(ORANGE, 3.0))
+        self.max_height_item = _curve(side, [], [], pen=_pen(BLUE, 1.0, Qt.PenStyle.DashLine))
         self.max_height_label = pg.TextItem("", color=BLUE, anchor=(0.0, 0.5))
         side.addItem(self.max_height_label)
-        self.side_points_item = side.plot([], [], pen=None, symbol="o", symbolSize=5,
+        self.side_points_item = _curve(side, [], [], pen=None, symbol="o", symbolSize=5,
                                           symbolPen=None, symbolBrush=(40, 40, 40))
         self.side_message = QLabel(side)
         self.side_message.setAlignment(Qt.AlignmentFlag.AlignCenter)
@@ -315,16 +326,21 @@ class TrajectoryPanel(QWidget):
             self._set_template_labels([], np.empty(0), np.empty(0))
             return
         curves, case, k = result.curves, result.case, self._per_metre
-        self.path_item.setData(k * curves.vehicle_x, k * curves.vehicle_y)
+        path_x, path_y = k * curves.vehicle_x, k * curves.vehicle_y
+        self.path_item.setData(path_x, path_y)
         xs = np.array([row.x for row in result.templates])
         ys = np.array([row.y for row in result.templates])
         self.templates_item.setData(k * xs, k * ys)
         self._set_template_labels([row.point for row in result.templates], k * xs, k * ys)
+        outlines = []
         for key, row in (("trip", result.templates[0]), ("rest", result.templates[-1])):
-            self.outline_items[key].setData(*self._outline(row.x, row.y, row.yaw))
+            outlines.append(self._outline(row.x, row.y, row.yaw))
+            self.outline_items[key].setData(*outlines[-1])
         self.actual_rest_item.setData([k * case.rest.x], [k * case.rest.y])
-        self.tolerance_item.setData(*circle(k * case.rest.x, k * case.rest.y,
-                                            k * case.rest.tolerance))
+        ring = circle(k * case.rest.x, k * case.rest.y, k * case.rest.tolerance)
+        self.tolerance_item.setData(*ring)
+        self._scene_span = (span(path_x, k * xs, ring[0], *(o[0] for o in outlines)),
+                            span(path_y, k * ys, ring[1], *(o[1] for o in outlines)))
 
     def _outline(self, x: float, y: float, yaw: float) -> tuple[FloatArray, FloatArray]:
         vehicle, k = self.document.result.case.vehicle, self._per_metre  # type: ignore[union-attr]
@@ -354,6 +370,7 @@ class TrajectoryPanel(QWidget):
         if e is None:
             for item in ejection_items:
                 item.setData([], [])
+            self.frames["top"].fit(*self._scene_span)
             self.max_height_label.setText("")
             cursor = self.selection.time is not None and self.document.result is not None
             self.side_message.setText("no ejection possible at this roll angle" if cursor
@@ -361,7 +378,8 @@ class TrajectoryPanel(QWidget):
             self.side_message.show()
             return
         self.side_message.hide()
-        self.outline_items["ejection"].setData(*self._outline(e.vehicle_x, e.vehicle_y, e.yaw))
+        outline = self._outline(e.vehicle_x, e.vehicle_y, e.yaw)
+        self.outline_items["ejection"].setData(*outline)
         path = e.flight_path()
         fx, fy, fz = k * path[:, 0], k * path[:, 1], k * path[:, 2]
         self.flight_item.setData(fx, fy)
@@ -383,6 +401,10 @@ class TrajectoryPanel(QWidget):
                                       [float(fz[0]), 0.0] + ([0.0] if slides else []))
         h_max = float(k * e.max_height)
         self.max_height_item.setData([0.0, land], [h_max, h_max])
+        x_span, y_span = self._scene_span
+        self.frames["top"].fit(span(x_span or [], outline[0], fx, [k * e.rest_x]),
+                               span(y_span or [], outline[1], fy, [k * e.rest_y]))
+        self.frames["side"].fit(span(along, [rest, 0.0]), span(fz, [0.0, h_max]))
         unit = self._system.label("length")
         self.max_height_label.setText(f"h_max {h_max:.2f} {unit}")
         self.max_height_label.setPos(land, h_max)

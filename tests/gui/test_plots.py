@@ -216,3 +216,56 @@ def test_clicking_an_empty_place_puts_the_cursor_there(qtbot, panel, document, s
     assert selection.solution is None
     assert panel.cursor_roll_number() == pytest.approx(1.25, abs=0.02)
     assert panel.cursors["lateral"].value() == pytest.approx(panel.cursor_roll_number())
+
+
+# Ranges ---------------------------------------------------------------------------
+def _ranges(panel):
+    return {name: panel.plots[name].getPlotItem().vb.viewRange() for name in PLOT_NAMES}
+
+
+def _shows(panel, name, key):
+    """Whether every finite point of a curve lies inside its plot's view."""
+    (x0, x1), (y0, y1) = panel.plots[name].getPlotItem().vb.viewRange()
+    x, y = _data(panel.curves[name][key])
+    keep = np.isfinite(y)
+    return bool(((x[keep] >= x0) & (x[keep] <= x1) & (y[keep] >= y0) & (y[keep] <= y1)).all())
+
+
+def test_the_axes_stand_still_while_a_value_is_nudged(qtbot, panel, document):
+    """A small edit moves the curves, not the axes: no plot's range changes."""
+    before = _ranges(panel)
+    case = document.case
+    nudged = edit.set_template_values(case, [(5, "ds", case.templates[5].ds + 0.1 * FOOT)])
+    _edit(qtbot, document, nudged)
+    panel.grab()
+    assert _ranges(panel) == before
+    assert _shows(panel, "longitudinal", "vehicle_x")
+
+
+def test_the_view_follows_data_that_leave_it(qtbot, panel, document):
+    """Moving the point of rest 2,000 ft further re-fits the longitudinal plot to it."""
+    case = document.case
+    far = case.rest.x + 2000 * FOOT
+    _edit(qtbot, document, edit.set_field(case, "rest.x", far))
+    panel.grab()
+    (_, _), (y0, y1) = panel.plots["longitudinal"].getPlotItem().vb.viewRange()
+    assert y0 < far / FOOT < y1
+    assert _shows(panel, "longitudinal", "por_max_x")
+    # Back again: the data fill too little of the range, so it shrinks to them.
+    _edit(qtbot, document, edit.set_field(document.case, "rest.x", case.rest.x))
+    panel.grab()
+    (_, _), (y0, y1) = panel.plots["longitudinal"].getPlotItem().vb.viewRange()
+    assert y1 < 0.5 * far / FOOT
+    assert _shows(panel, "longitudinal", "por_min_x")
+
+
+def test_a_zoom_survives_edits_until_auto_range_is_asked_for(qtbot, panel, document):
+    vb = panel.plots["longitudinal"].getPlotItem().vb
+    vb.setYRange(100.0, 150.0, padding=0.0)  # what a wheel zoom does: auto-range off
+    case = document.case
+    _edit(qtbot, document, edit.set_field(case, "rest.x", case.rest.x + 200 * FOOT))
+    panel.grab()
+    assert vb.viewRange()[1] == pytest.approx([100.0, 150.0])
+    vb.enableAutoRange()  # the "A" button
+    panel.grab()
+    assert vb.viewRange()[1][1] > (case.rest.x + 200 * FOOT) / FOOT
