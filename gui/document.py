@@ -72,14 +72,18 @@ class Document(QObject):
     Signals: ``case_changed(Case)`` after every change of the case;
     ``result_changed(Result)`` when a new result is ready; ``problems_changed``
     when the list of problems (drafts and validation) changes; ``path_changed``
-    when the file name changes. ``stale`` is true while the shown result is
-    older than the case (the case has problems).
+    when the file name changes; ``refreshed`` once an edit's problems are
+    known and its solve is done (or, for a slow case, started): a view that
+    needs the case, its problems and its result together can update on it
+    once per edit. ``stale`` is true while the shown result is older than
+    the case (the case has problems).
     """
 
     case_changed = Signal(object)
     result_changed = Signal(object)
     problems_changed = Signal(list)
     path_changed = Signal(object)
+    refreshed = Signal()
 
     def __init__(self, case: Case, path: Path | None = None,
                  parent: QObject | None = None) -> None:
@@ -157,8 +161,8 @@ class Document(QObject):
     def set_draft(self, row: int, field: str, text: str) -> None:
         """Keep ``text`` for a template cell that is not a number."""
         self._drafts[(row, field)] = text
-        self._refresh()
         self.case_changed.emit(self._case)
+        self._refresh()
 
     def clear_draft(self, row: int, field: str) -> None:
         """Forget the draft of a cell (a number was typed there)."""
@@ -199,9 +203,10 @@ class Document(QObject):
         if problems:
             self._stale = True
             self.problems_changed.emit(self.problems)
-            return
-        self.problems_changed.emit(self.problems)
-        self.solver.request(self._case)
+        else:
+            self.problems_changed.emit(self.problems)
+            self.solver.request(self._case)  # a quick solve's result_changed comes first
+        self.refreshed.emit()
 
     def _on_solved(self, case: Case, result: Result) -> None:
         if case is not self._case:
@@ -216,3 +221,4 @@ class Document(QObject):
         self._problems = problems
         self._stale = True
         self.problems_changed.emit(self.problems)
+        self.refreshed.emit()

@@ -22,7 +22,13 @@ import math
 from collections.abc import Iterable, Sequence
 from typing import Any
 
-from PySide6.QtCore import QAbstractTableModel, QModelIndex, QObject, QPersistentModelIndex, Qt
+from PySide6.QtCore import (
+    QAbstractTableModel,
+    QModelIndex,
+    QObject,
+    QPersistentModelIndex,
+    Qt,
+)
 from PySide6.QtGui import QColor, QFont, QGuiApplication, QPalette
 
 from core import Case, Problem
@@ -95,6 +101,7 @@ _EDITABLE = _READ_ONLY | Qt.ItemFlag.ItemIsEditable
 _PAINT_ROLES = frozenset(int(r) for r in (
     Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.TextAlignmentRole,
     Qt.ItemDataRole.BackgroundRole, Qt.ItemDataRole.ForegroundRole, Qt.ItemDataRole.FontRole))
+_DISPLAY = int(Qt.ItemDataRole.DisplayRole)
 _OTHER_ROLES = frozenset(int(r) for r in (Qt.ItemDataRole.EditRole, Qt.ItemDataRole.ToolTipRole))
 
 
@@ -115,10 +122,14 @@ class TemplateTableModel(QAbstractTableModel):
         self._system = self._system_of(self._case)
         self._problems: dict[tuple[int, str], list[str]] = {}
         self._grid: dict[int, list[list[Any]]] | None = None
+        self._shown: dict[int, list[list[Any]]] | None = None
+        """The grid the views were last told about (None: unknown, all changed)."""
         self._collect_problems()
+        self._shown = self._grid = self._build_grid()  # a new view reads them all
         document.case_changed.connect(self._on_case_changed)
         document.result_changed.connect(self._on_result_changed)
         document.problems_changed.connect(self._on_problems_changed)
+        document.refreshed.connect(self._flush)
 
     # The column specification ------------------------------------------
     @property
@@ -517,21 +528,45 @@ class TemplateTableModel(QAbstractTableModel):
         self._collect_problems()
         if reshape:
             self.endResetModel()
+            self._shown = None
             return
         if case.units != old.units:
             self.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, len(self._columns) - 1)
-        self._all_changed()
 
     def _on_result_changed(self, _result: object) -> None:
         self._grid = None
-        self._all_changed()
+        self._flush()
 
     def _on_problems_changed(self, _problems: Sequence[Problem]) -> None:
         self._grid = None
         self._collect_problems()
-        self._all_changed()
 
-    def _all_changed(self) -> None:
-        if self.rowCount() and self.columnCount():
-            self.dataChanged.emit(self.index(0, 0),
-                                  self.index(self.rowCount() - 1, self.columnCount() - 1))
+    def _flush(self) -> None:
+        """Tell the views which cells changed since they were last told.
+
+        An edit brings a new case, its problems and (solved at once) its
+        result one after the other; looking once, when the document is
+        refreshed, at what differs repaints only those cells (a Δs edit
+        changes a few dozen of the table's 180), not the table three times
+        over. A slow case's result comes later and is looked at then.
+        """
+        rows, columns = self.rowCount(), self.columnCount()
+        if not rows or not columns:
+            return
+        if self._grid is None:
+            self._grid = self._build_grid()
+        new, old = self._grid, self._shown
+        self._shown = new
+        if old is None or len(old[_DISPLAY]) != rows or len(old[_DISPLAY][0]) != columns:
+            self.dataChanged.emit(self.index(0, 0), self.index(rows - 1, columns - 1))
+            return
+        for column in range(columns):
+            start = None  # first row of a run of changed cells in this column
+            for row in range(rows + 1):
+                changed = row < rows and any(new[r][row][column] != old[r][row][column]
+                                             for r in new)
+                if changed and start is None:
+                    start = row
+                elif not changed and start is not None:
+                    self.dataChanged.emit(self.index(start, column), self.index(row - 1, column))
+                    start = None

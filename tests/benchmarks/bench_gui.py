@@ -4,7 +4,9 @@
 
 Targets: cold start to the window shown with the example ≤ 1.5 s; median
 time from a cell edit to all plots redrawn ≤ 30 ms; peak memory ≤ 250 MB.
-Runs offscreen unless QT_QPA_PLATFORM says otherwise.
+Runs offscreen unless QT_QPA_PLATFORM says otherwise, with settings of its
+own (a fresh XDG_CONFIG_HOME), so the window has its first-start layout and
+not whatever layout the last session saved.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -49,15 +52,18 @@ for i in range(60):
     assert doc.result is not None and not doc.stale
 print("edit", statistics.median(plots[5:]), statistics.median(whole[5:]), len(views), flush=True)
 print("rss", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, flush=True)
+print("size", window.width(), window.height(), flush=True)
 """
 
 
 def main() -> None:
     env = dict(os.environ)
     env.setdefault("QT_QPA_PLATFORM", "offscreen")
+    env["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="otm-bench-")
     starts = []
     edit = whole = rss = 0.0
     views = 0
+    size = "?"
     for _ in range(3):
         start = time.perf_counter()
         proc = subprocess.Popen([sys.executable, "-c", CHILD.format(root=str(ROOT))],
@@ -71,11 +77,14 @@ def main() -> None:
                 edit, whole, views = float(rest[0]), float(rest[1]), int(rest[2])
             elif word == "rss":
                 rss = float(rest[0])
+            elif word == "size":
+                size = "×".join(rest)
         if proc.wait() != 0:
             raise SystemExit("the application failed")
     print(f"cold start to window shown: median {statistics.median(starts):.2f} s "
           f"(runs: {', '.join(f'{s:.2f}' for s in starts)})")
-    print(f"cell edit to all plots redrawn ({views} plot views): median {edit * 1e3:.1f} ms; "
+    print(f"cell edit to all plots redrawn ({views} plot views, window {size}): median "
+          f"{edit * 1e3:.1f} ms; "
           f"to the whole window repainted: {whole * 1e3:.1f} ms")
     print(f"peak memory: {rss / 1024:.0f} MB")
 

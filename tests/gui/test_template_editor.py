@@ -397,3 +397,27 @@ def test_painted_cells_match_the_cell_by_cell_answers(document, qtbot):
             for c in range(model.columnCount()):
                 expected = model._data(model.index(r, c), Qt.ItemDataRole(role))
                 assert grid[role][r][c] == expected, (role, r, c)
+
+
+def test_an_edit_tells_the_view_only_the_cells_that_changed(qtbot, editor, document):
+    """One Δs edit: every cell whose text changed is reported, and no cell that
+    kept its text (the other rows' inputs among them), so only those repaint."""
+    model = editor.model
+    rows, columns = model.rowCount(), model.columnCount()
+    before = [[model.data(model.index(r, c)) for c in range(columns)] for r in range(rows)]
+    told: set[tuple[int, int]] = set()
+
+    def note(top_left, bottom_right, *_):
+        told.update((r, c) for r in range(top_left.row(), bottom_right.row() + 1)
+                    for c in range(top_left.column(), bottom_right.column() + 1))
+
+    model.dataChanged.connect(note)
+    type_into(qtbot, editor, 5, "ds", "30")
+    assert document.case.templates[5].ds == pytest.approx(30 * FOOT)
+    after = [[model.data(model.index(r, c)) for c in range(columns)] for r in range(rows)]
+    changed = {(r, c) for r in range(rows) for c in range(columns)
+               if before[r][c] != after[r][c]}
+    assert (5, col(editor, "ds")) in changed
+    assert changed <= told
+    assert told == changed  # nothing else here changes colour or font
+    assert len(told) < rows * columns // 2
