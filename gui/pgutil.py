@@ -8,6 +8,7 @@ from typing import Final
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import ArrayLike
+from PySide6.QtWidgets import QGraphicsItem
 
 Span = tuple[float, float]
 
@@ -87,3 +88,44 @@ class RangeFrame:
             return
         self.x, self.y = new_x, new_y
         self.item.setData(list(new_x), list(new_y))
+
+
+def set_data(item: pg.PlotDataItem, x: ArrayLike, y: ArrayLike, **options: object) -> bool:
+    """``item.setData(x, y, **options)`` unless it already shows exactly these.
+
+    Every setData costs pyqtgraph a pass over the data and a repaint of the
+    item, whether or not anything changed; an edit leaves many items as they
+    were (the point of rest, the outline at trip). True if the data were set.
+    """
+    xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    last = getattr(item, "_otm_shown", None)
+    if last is not None and last[2] == options and np.array_equal(last[0], xs, equal_nan=True) \
+            and np.array_equal(last[1], ys, equal_nan=True):
+        return False
+    item.setData(xs, ys, **options)
+    item._otm_shown = (xs, ys, options)
+    return True
+
+
+def cache_static(*items: QGraphicsItem) -> None:
+    """Paint each item (and its children) from a pixmap until it changes.
+
+    Legends, titles and axes are the same from one edit to the next (the
+    ranges stand still, see :class:`RangeFrame`), but a new curve repaints the
+    whole view; drawn from a cache, their text is not laid out and drawn again.
+    """
+    stack = list(items)
+    while stack:
+        item = stack.pop()
+        item.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+        stack.extend(item.childItems())
+
+
+def cache_plot_furniture(plot: pg.PlotItem) -> None:
+    """:func:`cache_static` for a plot's title, axes and legend."""
+    parts: list[QGraphicsItem] = [plot.titleLabel]
+    parts += [plot.getAxis(name) for name in ("left", "bottom", "right", "top")
+              if plot.getAxis(name).isVisible()]
+    if plot.legend is not None:
+        parts.append(plot.legend)
+    cache_static(*parts)

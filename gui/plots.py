@@ -36,7 +36,7 @@ from core.uncertainty import UncertaintyResult, baseline_candidates
 from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
-from .pgutil import RangeFrame, settle, span
+from .pgutil import RangeFrame, cache_plot_furniture, set_data, settle, span
 from .selection import Selection
 
 FloatArray = NDArray[np.float64]
@@ -124,6 +124,12 @@ LEGEND_COLUMNS = {"roll_rate": 1, "yaw": 2, "longitudinal": 3, "lateral": 3}
 REST_PEN = _pen(PURPLE, dashes=[10.0, 5.0], width=1.5)
 SOLUTION_SIZE = 16.0
 SOLUTION_SELECTED_SIZE = 24.0
+SOLUTION_LOOK = {
+    False: (SOLUTION_SIZE, pg.mkBrush(ORANGE), pg.mkPen(INK, width=1.2)),
+    True: (SOLUTION_SELECTED_SIZE, pg.mkBrush(CURSOR), pg.mkPen(INK, width=2.0)),
+}
+"""Size, brush and pen of a solution's star, by whether it is selected (made
+once: new pens for every redraw would make pyqtgraph render the symbols again)."""
 
 BAND_PLOTS = ("longitudinal", "lateral")
 """The plots that show the Monte Carlo clusters' bands."""
@@ -326,6 +332,8 @@ class PlotsPanel(QWidget):
         self.frames = {name: RangeFrame(self.plots[name].getPlotItem().vb)
                        for name in PLOT_NAMES}
         self.frames["yaw_rate"] = RangeFrame(self.yaw_rate_view)
+        for widget in self.plots.values():
+            cache_plot_furniture(widget.getPlotItem())
 
         layout = QVBoxLayout(self)
         layout.setContentsMargins(2, 2, 2, 2)
@@ -627,9 +635,9 @@ class PlotsPanel(QWidget):
             "yaw": np.array([r.yaw for r in rows], dtype=float) / angle,
             "yaw_rate": np.array([r.yaw_rate for r in rows], dtype=float) / rate,
         }
-        self.curves["roll_rate"]["templates"].setData(tx, at_templates["roll_rate"])
-        self.curves["yaw"]["templates"].setData(tx, at_templates["yaw"])
-        self.curves["yaw"]["templates_rate"].setData(tx, at_templates["yaw_rate"])
+        set_data(self.curves["roll_rate"]["templates"], tx, at_templates["roll_rate"])
+        set_data(self.curves["yaw"]["templates"], tx, at_templates["yaw"])
+        set_data(self.curves["yaw"]["templates_rate"], tx, at_templates["yaw_rate"])
         for name, values in at_templates.items():
             drawn[name].append(values)
         kappa_text = f"roll rate, interpolated × κ = {result.vehicle.roll_rate_scale:.4f}"
@@ -644,10 +652,9 @@ class PlotsPanel(QWidget):
                       "lateral": result.lateral_candidates}
         for name in ("longitudinal", "lateral"):
             por = rest[name] / length
-            self.curves[name]["rest"].setData([0.0, end], [por, por])
-            self.candidate_markers[name].setData(
-                [abs(c.roll_number) for c in candidates[name]],
-                [por] * len(candidates[name]))
+            set_data(self.curves[name]["rest"], [0.0, end], [por, por])
+            set_data(self.candidate_markers[name], [abs(c.roll_number) for c in candidates[name]],
+                     [por] * len(candidates[name]))
             drawn[name].append(np.array([por]))
         drawn["longitudinal"].append(np.array([s.rest_x for s in result.solutions]) / length)
         drawn["lateral"].append(np.array([s.rest_y for s in result.solutions]) / length)
@@ -668,17 +675,13 @@ class PlotsPanel(QWidget):
             return
         length = self._system.factor("length")
         chosen = self.selection.solution
-        sizes = [SOLUTION_SELECTED_SIZE if i == chosen else SOLUTION_SIZE
-                 for i in range(len(result.solutions))]
-        brushes = [pg.mkBrush(CURSOR if i == chosen else ORANGE)
-                   for i in range(len(result.solutions))]
-        pens = [pg.mkPen(INK, width=2.0 if i == chosen else 1.2)
-                for i in range(len(result.solutions))]
+        look = [SOLUTION_LOOK[i == chosen] for i in range(len(result.solutions))]
         xs = [abs(s.roll_number) for s in result.solutions]
         for name, attr in (("longitudinal", "rest_x"), ("lateral", "rest_y")):
             ys = [getattr(s, attr) / length for s in result.solutions]
             self.solution_markers[name].setData(
-                x=xs, y=ys, size=sizes, brush=brushes, pen=pens,
+                x=xs, y=ys, size=[size for size, _, _ in look],
+                brush=[brush for _, brush, _ in look], pen=[pen for _, _, pen in look],
                 data=list(range(len(result.solutions))))
 
     def _draw_labels(self) -> None:

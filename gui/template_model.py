@@ -551,8 +551,8 @@ class TemplateTableModel(QAbstractTableModel):
         over. A slow case's result comes later and is looked at then.
         """
         rows, columns = self.rowCount(), self.columnCount()
-        if not rows or not columns:
-            return
+        if not rows or not columns or (self._grid is not None and self._grid is self._shown):
+            return  # nothing new since the views were last told
         if self._grid is None:
             self._grid = self._build_grid()
         new, old = self._grid, self._shown
@@ -560,13 +560,21 @@ class TemplateTableModel(QAbstractTableModel):
         if old is None or len(old[_DISPLAY]) != rows or len(old[_DISPLAY][0]) != columns:
             self.dataChanged.emit(self.index(0, 0), self.index(rows - 1, columns - 1))
             return
+        changed = [[False] * columns for _ in range(rows)]
+        for role, cells in new.items():
+            before = old[role]
+            for row in range(rows):
+                if cells[row] != before[row]:  # one C-level comparison per unchanged row
+                    flags = changed[row]
+                    for column, (a, b) in enumerate(zip(cells[row], before[row], strict=True)):
+                        if a != b:
+                            flags[column] = True
         for column in range(columns):
             start = None  # first row of a run of changed cells in this column
             for row in range(rows + 1):
-                changed = row < rows and any(new[r][row][column] != old[r][row][column]
-                                             for r in new)
-                if changed and start is None:
+                hit = row < rows and changed[row][column]
+                if hit and start is None:
                     start = row
-                elif not changed and start is not None:
+                elif not hit and start is not None:
                     self.dataChanged.emit(self.index(start, column), self.index(row - 1, column))
                     start = None

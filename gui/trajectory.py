@@ -29,7 +29,7 @@ from core.tables import SOLUTION_COLUMNS, columns
 from core.units import UnitSystem
 
 from .document import Document
-from .pgutil import RangeFrame, Span, settle, span
+from .pgutil import RangeFrame, Span, cache_plot_furniture, set_data, settle, span
 from .selection import Selection
 from .solutions_table import display_units
 
@@ -123,6 +123,8 @@ class TrajectoryPanel(QWidget):
         self.frames = {"top": RangeFrame(self.top.getViewBox()),
                        "side": RangeFrame(self.side.getViewBox())}
         self.numbers_box, self.numbers = self._build_numbers()
+        for plot in (self.top, self.side):
+            cache_plot_furniture(plot.getPlotItem())
 
         self.splitter = QSplitter(Qt.Orientation.Vertical)
         self.splitter.addWidget(self.top)
@@ -330,15 +332,15 @@ class TrajectoryPanel(QWidget):
         self.path_item.setData(path_x, path_y)
         xs = np.array([row.x for row in result.templates])
         ys = np.array([row.y for row in result.templates])
-        self.templates_item.setData(k * xs, k * ys)
+        set_data(self.templates_item, k * xs, k * ys)
         self._set_template_labels([row.point for row in result.templates], k * xs, k * ys)
         outlines = []
         for key, row in (("trip", result.templates[0]), ("rest", result.templates[-1])):
             outlines.append(self._outline(row.x, row.y, row.yaw))
-            self.outline_items[key].setData(*outlines[-1])
-        self.actual_rest_item.setData([k * case.rest.x], [k * case.rest.y])
+            set_data(self.outline_items[key], *outlines[-1], connect="finite")
+        set_data(self.actual_rest_item, [k * case.rest.x], [k * case.rest.y])
         ring = circle(k * case.rest.x, k * case.rest.y, k * case.rest.tolerance)
-        self.tolerance_item.setData(*ring)
+        set_data(self.tolerance_item, *ring)
         self._scene_span = (span(path_x, k * xs, ring[0], *(o[0] for o in outlines)),
                             span(path_y, k * ys, ring[1], *(o[1] for o in outlines)))
 

@@ -1109,20 +1109,24 @@ class UncertaintyPanel(QWidget):
         self.selection.set_cursor(cluster.percentiles["eject_time_s"].median)
 
     def _on_result_changed(self, result: Result | None) -> None:
+        """The nominal case's solutions as dashed lines on the histogram, and
+        its baseline line (lines are moved, not made anew, on every edit)."""
         plot = self.histogram.getPlotItem()
-        for line in self._nominal_lines:
-            plot.removeItem(line)
-        self._nominal_lines = []
-        if result is None:
-            self.baseline_label.setText("")
-            return
-        self.baseline_label.setText("Nominal case: " + baseline_candidates(result).summary)
-        for s in result.solutions:
-            line = pg.InfiniteLine(abs(s.roll_number), angle=90,
-                                   pen=pg.mkPen("#D55E00", width=1.5, style=Qt.PenStyle.DashLine))
-            line.setToolTip(f"the nominal case's solution at {abs(s.roll_number):.3f} rolls")
+        rolls = [abs(s.roll_number) for s in result.solutions] if result is not None else []
+        while len(self._nominal_lines) > len(rolls):
+            plot.removeItem(self._nominal_lines.pop())
+        while len(self._nominal_lines) < len(rolls):
+            line = pg.InfiniteLine(0.0, angle=90, pen=pg.mkPen(
+                "#D55E00", width=1.5, style=Qt.PenStyle.DashLine))
             plot.addItem(line, ignoreBounds=True)
             self._nominal_lines.append(line)
+        for line, roll in zip(self._nominal_lines, rolls, strict=True):
+            line.setValue(roll)
+            line.setToolTip(f"the nominal case's solution at {roll:.3f} rolls")
+        text = "" if result is None else \
+            "Nominal case: " + baseline_candidates(result).summary
+        if self.baseline_label.text() != text:
+            self.baseline_label.setText(text)
 
     def _on_problems_changed(self, problems: list) -> None:
         self._update_buttons()
