@@ -93,11 +93,20 @@ class SolutionsModel(QAbstractTableModel):
     def set_contents(self, solutions: tuple[Solution, ...], system: UnitSystem,
                      stale: bool) -> None:
         """Show ``solutions`` in ``system``'s units, faded when ``stale``."""
-        self.beginResetModel()
-        self._solutions = solutions
-        self._system = system
-        self._stale = stale
-        self.endResetModel()
+        if (solutions, system, stale) == (self._solutions, self._system, self._stale):
+            return
+        reshape = len(solutions) != len(self._solutions)
+        units = system is not self._system
+        if reshape:
+            self.beginResetModel()
+        self._solutions, self._system, self._stale = solutions, system, stale
+        if reshape:
+            self.endResetModel()
+        elif solutions:  # the same rows with new numbers: no reset, the selection stays
+            self.dataChanged.emit(self.index(0, 0),
+                                  self.index(len(solutions) - 1, self.columnCount() - 1))
+        if units and not reshape:
+            self.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, self.columnCount() - 1)
 
     def solution(self, row: int) -> Solution:
         """The solution shown in ``row``."""
@@ -195,9 +204,10 @@ class SolutionsTable(QTableView):
 
         self.selectionModel().selectionChanged.connect(self._on_rows_selected)
         selection.changed.connect(self._on_selection_changed)
+        # Once per edit, when its case, problems and result are all known; a slow
+        # case's result comes later, on its own.
+        document.refreshed.connect(self._on_document_changed)
         document.result_changed.connect(self._on_document_changed)
-        document.problems_changed.connect(self._on_document_changed)
-        document.case_changed.connect(self._on_document_changed)
         self._on_document_changed()
 
     # Reactions -------------------------------------------------------------
