@@ -89,6 +89,7 @@ class SolutionsModel(QAbstractTableModel):
         self._solutions: tuple[Solution, ...] = ()
         self._system: UnitSystem = US
         self._stale = False
+        self._texts: list[list[str]] = []
 
     def set_contents(self, solutions: tuple[Solution, ...], system: UnitSystem,
                      stale: bool) -> None:
@@ -100,6 +101,8 @@ class SolutionsModel(QAbstractTableModel):
         if reshape:
             self.beginResetModel()
         self._solutions, self._system, self._stale = solutions, system, stale
+        self._texts = [[str(row + 1)] + [c.text(s, system) for c in SOLUTION_COLUMNS]
+                       for row, s in enumerate(solutions)]
         if reshape:
             self.endResetModel()
         elif solutions:  # the same rows with new numbers: no reset, the selection stays
@@ -107,6 +110,10 @@ class SolutionsModel(QAbstractTableModel):
                                   self.index(len(solutions) - 1, self.columnCount() - 1))
         if units and not reshape:
             self.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, self.columnCount() - 1)
+
+    def texts(self) -> list[list[str]]:
+        """Every cell's text, row by row (what the view measures its columns by)."""
+        return self._texts
 
     def solution(self, row: int) -> Solution:
         """The solution shown in ``row``."""
@@ -133,9 +140,7 @@ class SolutionsModel(QAbstractTableModel):
             return None
         row, col = index.row(), index.column()
         if role == Qt.ItemDataRole.DisplayRole:
-            if col == 0:
-                return str(row + 1)
-            return SOLUTION_COLUMNS[col - 1].text(self._solutions[row], self._system)
+            return self._texts[row][col]
         if role == Qt.ItemDataRole.TextAlignmentRole:
             return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         if role == Qt.ItemDataRole.ForegroundRole and self._stale:
@@ -189,6 +194,8 @@ class SolutionsTable(QTableView):
         self.placeholder.setStyleSheet("color: #555;")
         self.placeholder.hide()
 
+        self._shown: tuple[object, ...] | None = None
+        self._measured: dict[int, tuple[object, ...]] = {}
         self.solutions_model = SolutionsModel(self)
         self.setModel(self.solutions_model)
         self.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
@@ -198,9 +205,15 @@ class SolutionsTable(QTableView):
         self.setAlternatingRowColors(True)
         self.verticalHeader().hide()
         header = self.horizontalHeader()
-        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        # Sized by fit_columns, from the model's texts: ResizeToContents would
+        # ask the model for every cell in every role on every edit.
+        header.setSectionResizeMode(QHeaderView.ResizeMode.Fixed)
         header.setStretchLastSection(False)
         header.setHighlightSections(False)
+        model = self.solutions_model
+        model.modelReset.connect(self.fit_columns)
+        model.dataChanged.connect(self.fit_columns)
+        model.headerDataChanged.connect(self.fit_columns)
 
         self.selectionModel().selectionChanged.connect(self._on_rows_selected)
         selection.changed.connect(self._on_selection_changed)
@@ -210,11 +223,32 @@ class SolutionsTable(QTableView):
         document.result_changed.connect(self._on_document_changed)
         self._on_document_changed()
 
+    def fit_columns(self, *_: object) -> None:
+        """Size each column as ResizeToContents would, but only the columns whose
+        header or text widths changed: an edit mostly changes digits, not widths,
+        and measuring a column asks the model for each of its cells in every role."""
+        model = self.solutions_model
+        header = self.horizontalHeader()
+        metrics = self.fontMetrics()
+        texts = model.texts()
+        for column in range(model.columnCount()):
+            key = (model.headerData(column, Qt.Orientation.Horizontal),
+                   tuple(metrics.horizontalAdvance(row[column]) for row in texts))
+            if self._measured.get(column) == key:
+                continue
+            self._measured[column] = key
+            header.resizeSection(column, max(self.sizeHintForColumn(column),
+                                             header.sectionSizeHint(column)))
+
     # Reactions -------------------------------------------------------------
     def _on_document_changed(self, *_: object) -> None:
         result = self.document.result
         system = display_units(self.document)
         stale = self.document.stale
+        shown = (result, system, stale)
+        if shown == self._shown:
+            return  # a quick solve's result, then the refresh that follows it
+        self._shown = shown
         self.solutions_model.set_contents(result.solutions if result else (), system, stale)
         if result is None:
             message = "The case has problems; nothing solved yet." if stale else "Not solved yet."

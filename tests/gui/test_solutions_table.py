@@ -136,3 +136,22 @@ def test_table_is_read_only(qtbot, table, document):
     qtbot.keyClick(table, Qt.Key.Key_F2)
     assert table.indexWidget(index) is None
     assert table.state() != table.State.EditingState
+
+
+def _fits(table: SolutionsTable) -> bool:
+    """Every column exactly as wide as its header and widest cell need."""
+    head = table.horizontalHeader()
+    return all(head.sectionSize(c) == max(table.sizeHintForColumn(c), head.sectionSizeHint(c))
+               for c in range(table.model().columnCount()))
+
+
+def test_columns_fit_their_contents_after_edits_and_a_unit_switch(qtbot, table, document):
+    assert _fits(table)
+    case = document.case
+    far = edit.set_field(case, "rest.x", case.rest.x + 30.0)  # 98 ft: longer numbers
+    solved(qtbot, document, lambda: document.edit(far, "rest x"))
+    assert _fits(table)
+    solved(qtbot, document,
+           lambda: document.edit(edit.set_field(document.case, "units", "si"), "units"))
+    assert _fits(table)
+    assert "(km/h)" in header(table, "ejection_speed")
