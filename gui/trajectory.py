@@ -206,7 +206,7 @@ class TrajectoryPanel(QWidget):
         self.side_slide_item = _curve(side, [], [], pen=_pen(ORANGE, 3.0))
         self.max_height_item = _curve(side, [], [], pen=_pen(BLUE, 1.0, Qt.PenStyle.DashLine))
         self.max_height_label = pg.TextItem("", color=BLUE, anchor=(0.0, 0.5))
-        side.addItem(self.max_height_label)
+        side.addItem(self.max_height_label, ignoreBounds=True)
         self.side_points_item = _curve(side, [], [], pen=None, symbol="o", symbolSize=5,
                                           symbolPen=None, symbolBrush=(40, 40, 40))
         self.side_message = QLabel(side)
@@ -356,7 +356,7 @@ class TrajectoryPanel(QWidget):
                              ys: FloatArray) -> None:
         while len(self.template_labels) < len(points):
             label = pg.TextItem("", color=(90, 90, 90), anchor=(0.5, 1.0))
-            self.top.addItem(label)
+            self.top.addItem(label, ignoreBounds=True)
             self.template_labels.append(label)
         for i, label in enumerate(self.template_labels):
             if i < len(points):
