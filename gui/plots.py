@@ -254,7 +254,7 @@ class PlotsPanel(QWidget):
         self._hover: dict[str, list[tuple[str, Quantity, FloatArray]]] = {}
 
         self.plots: dict[str, pg.PlotWidget] = {}
-        self.curves: dict[str, dict[str, pg.PlotDataItem | pg.PlotCurveItem]] = {}
+        self.curves: dict[str, dict[str, pg.PlotDataItem]] = {}
         self.cursors: dict[str, pg.InfiniteLine] = {}
         self.legends: dict[str, pg.LegendItem] = {}
         self.solution_markers: dict[str, pg.ScatterPlotItem] = {}
@@ -388,17 +388,18 @@ class PlotsPanel(QWidget):
         item.legend = legend  # PlotItem.addItem lists named items in ``legend``
         return legend
 
-    def _line(self, name: str, trace: Trace, view: pg.ViewBox | None = None
-              ) -> pg.PlotCurveItem:
-        # A bare curve item: PlotDataItem's downsampling and clipping machinery
-        # costs more per edit, in setData and in paint, than drawing every sample.
-        item = pg.PlotCurveItem(pen=trace.pen, name=trace.label, connect="finite",
-                                antialias=True)
+    def _line(self, name: str, trace: Trace, view: pg.ViewBox | None = None) -> pg.PlotDataItem:
+        # Drawing about two samples a pixel, not all ~6000, makes a paint several
+        # times faster and looks the same ("peak" would thicken steep lines).
+        item = pg.PlotDataItem(pen=trace.pen, name=trace.label, connect="finite",
+                               antialias=True, autoDownsampleFactor=2.0)
         if view is None:
             self.plots[name].getPlotItem().addItem(item, ignoreBounds=True)
         else:
             view.addItem(item, ignoreBounds=True)
             self.legends[name].addItem(item, trace.label)
+        item.setClipToView(True)  # after addItem, which sets the plot's own modes
+        item.setDownsampling(auto=True, method="subsample")
         self.curves[name][trace.key] = item
         return item
 

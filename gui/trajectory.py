@@ -80,13 +80,9 @@ def circle(x: float, y: float, radius: float, points: int = 73) -> tuple[FloatAr
 
 
 def _curve(plot: pg.PlotWidget, x: list[float], y: list[float], **opts: object
-           ) -> pg.PlotDataItem | pg.PlotCurveItem:
-    """An item on ``plot`` that its range frame, not its bounds, keeps in view:
-    markers (``symbol`` given) as a PlotDataItem, a line as the lighter PlotCurveItem."""
-    if "symbol" in opts:
-        item: pg.PlotDataItem | pg.PlotCurveItem = pg.PlotDataItem(x, y, **opts)
-    else:
-        item = pg.PlotCurveItem(x, y, **opts)
+           ) -> pg.PlotDataItem:
+    """A PlotDataItem on ``plot`` that its range frame, not its bounds, keeps in view."""
+    item = pg.PlotDataItem(x, y, **opts)
     plot.getPlotItem().addItem(item, ignoreBounds=True)
     return item
 

@@ -7,7 +7,6 @@ the plots show is the Result's value divided by one foot.
 from __future__ import annotations
 
 import numpy as np
-import pyqtgraph as pg
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QMouseEvent
@@ -37,8 +36,7 @@ def _edit(qtbot, document, case, text="edit"):
 
 
 def _data(item):
-    """The x and y an item was given (a line's or a marker item's)."""
-    x, y = item.getData() if isinstance(item, pg.PlotCurveItem) else item.getOriginalDataset()
+    x, y = item.getOriginalDataset()
     return np.asarray(x), np.asarray(y)
 
 
