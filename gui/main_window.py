@@ -266,6 +266,12 @@ class MainWindow(QMainWindow):
     def _on_problems_changed(self, problems: list) -> None:
         self._show_status()
 
+    def _status_style(self, sheet: str) -> None:
+        # Setting even the same sheet again re-polishes the label and lays the
+        # whole window out again, which repaints every view.
+        if self.status.styleSheet() != sheet:
+            self.status.setStyleSheet(sheet)
+
     def _show_status(self) -> None:
         problems = self.document.problems
         result = self.document.result
@@ -273,9 +279,9 @@ class MainWindow(QMainWindow):
             first = problems[0]
             more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
             self.status.setText(f"⚠ {first}{more} — the plots show the last good result.")
-            self.status.setStyleSheet("color: #a00000;")
+            self._status_style("color: #a00000;")
             return
-        self.status.setStyleSheet("")
+        self._status_style("")
         if result is None:
             self.status.setText("")
             return

@@ -41,19 +41,21 @@ doc = window.document
 doc.solver.frame_budget = float("inf")  # measure the edit with its solve, every time
 model = window.templates.model
 views = window.plots.findChildren(pg.GraphicsView) + window.trajectory.findChildren(pg.GraphicsView)
-plots, whole = [], []
+for _ in range(3):
+    app.processEvents()
+frames, handled = [], []
 for i in range(60):
     ds = doc.case.templates[5].ds + (0.1 if i % 2 == 0 else -0.1) * FOOT
     start = time.perf_counter()
     model.setData(model.index(5, 2), f"{{ds / FOOT:.4f}}")  # solves and updates every view
-    for view in views:
-        view.repaint()  # paint each plot now, not when the event loop gets to it
-    plots.append(time.perf_counter() - start)
-    window.repaint()
-    whole.append(time.perf_counter() - start)
+    handled.append(time.perf_counter() - start)
+    # The views repaint when control returns to the event loop: a graphics scene
+    # queues its changes, and the paint that shows them follows in the same turn.
     app.processEvents()
+    app.processEvents()
+    frames.append(time.perf_counter() - start)
     assert doc.result is not None and not doc.stale
-print("edit", statistics.median(plots[5:]), statistics.median(whole[5:]), len(views), flush=True)
+print("edit", statistics.median(frames[5:]), statistics.median(handled[5:]), len(views), flush=True)
 print("rss", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, flush=True)
 print("size", window.width(), window.height(), flush=True)
 """
@@ -68,7 +70,7 @@ def main() -> None:
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     starts: list[float] = []
     edits: list[float] = []
-    wholes: list[float] = []
+    wholes: list[float] = []  # the edit handled, before the paint
     rss = 0.0
     views = 0
     size = "?"
@@ -93,12 +95,12 @@ def main() -> None:
             raise SystemExit("the application failed")
     print(f"cold start to window shown: median {statistics.median(starts):.2f} s "
           f"(runs: {', '.join(f'{s:.2f}' for s in starts)})")
-    # Qt paints every widget an edit made dirty (tables, labels too) in the first
-    # view's repaint, so the first figure is the whole frame the edit causes.
+    # The frame: the edit handled (solve, every view updated), then the event
+    # loop's turn that paints whatever it changed (the plots, tables, labels).
     print(f"cell edit to all plots redrawn ({views} plot views, window {size}): median "
           f"{statistics.median(edits) * 1e3:.1f} ms (runs: "
-          f"{', '.join(f'{e * 1e3:.1f}' for e in edits)}); with a full repaint of the whole "
-          f"window after it: {statistics.median(wholes) * 1e3:.1f} ms")
+          f"{', '.join(f'{e * 1e3:.1f}' for e in edits)}); of which the edit handled "
+          f"before the paint: {statistics.median(wholes) * 1e3:.1f} ms")
     print(f"peak memory: {rss / 1024:.0f} MB")
 
 
