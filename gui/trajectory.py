@@ -41,6 +41,10 @@ ORANGE = (230, 120, 0)
 GREEN = (30, 140, 30)
 GREY = (110, 110, 110)
 
+PATH_POINTS = 800
+"""About how many points of the vehicle path the top view draws (the path is
+smooth; the result has ~6,000 samples of it)."""
+
 LEGEND_MIN_HEIGHT = 230
 """Below this height [px] of the top view its legend would hide the scene: it is left out."""
 
@@ -80,9 +84,14 @@ def circle(x: float, y: float, radius: float, points: int = 73) -> tuple[FloatAr
 
 
 def _curve(plot: pg.PlotWidget, x: list[float], y: list[float], **opts: object
-           ) -> pg.PlotDataItem:
-    """A PlotDataItem on ``plot`` that its range frame, not its bounds, keeps in view."""
-    item = pg.PlotDataItem(x, y, **opts)
+           ) -> pg.PlotDataItem | pg.PlotCurveItem:
+    """An item on ``plot`` that its range frame, not its bounds, keeps in view:
+    markers (``symbol`` given) as a PlotDataItem, a line as the lighter
+    PlotCurveItem (its setData and paint cost a fraction of a PlotDataItem's)."""
+    if "symbol" in opts:
+        item: pg.PlotDataItem | pg.PlotCurveItem = pg.PlotDataItem(x, y, **opts)
+    else:
+        item = pg.PlotCurveItem(x, y, **opts)
     plot.getPlotItem().addItem(item, ignoreBounds=True)
     return item
 
@@ -329,7 +338,9 @@ class TrajectoryPanel(QWidget):
             return
         curves, case, k = result.curves, result.case, self._per_metre
         path_x, path_y = k * curves.vehicle_x, k * curves.vehicle_y
-        self.path_item.setData(path_x, path_y)
+        step = max(1, path_x.size // PATH_POINTS)  # the path has no gaps: every step-th point
+        self.path_item.setData(np.append(path_x[::step], path_x[-1]),
+                               np.append(path_y[::step], path_y[-1]))
         xs = np.array([row.x for row in result.templates])
         ys = np.array([row.y for row in result.templates])
         set_data(self.templates_item, k * xs, k * ys)

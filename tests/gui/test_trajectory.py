@@ -10,7 +10,7 @@ import pytest
 from core import edit
 from core.tables import SOLUTION_COLUMNS
 from core.units import FOOT, US
-from gui.trajectory import TrajectoryPanel
+from gui.trajectory import PATH_POINTS, TrajectoryPanel
 from tests.gui.helpers import solved
 
 
@@ -69,8 +69,13 @@ def test_outline_at_ejection_is_centred_and_yawed(panel, selection, document):
 
 def test_scene_path_templates_and_point_of_rest(panel, document):
     result, rest = document.result, document.case.rest
-    px, _ = data(panel.path_item)
-    assert len(px) == len(result.curves.t)  # every sample, not only admissible ones
+    px, py = data(panel.path_item)
+    full_x, full_y = ft(result.curves.vehicle_x), ft(result.curves.vehicle_y)
+    # Trip to rest, every sample (not only the admissible ones), thinned evenly:
+    assert (px[0], px[-1]) == pytest.approx((full_x[0], full_x[-1]))
+    assert len(px) < 2 * PATH_POINTS
+    picked = np.searchsorted(full_x, px)  # the path runs forward along x here
+    np.testing.assert_allclose(full_y[picked], py)
     tx, _ = data(panel.templates_item)
     assert tx == pytest.approx([ft(r.x) for r in result.templates])
     shown = [label.toPlainText() for label in panel.template_labels if label.isVisible()]
