@@ -480,7 +480,7 @@ class UncertaintyPanel(QWidget):
         self.progress.setValue(0)
         self.progress.setFormat("%v / %m draws")
         self.progress.setTextVisible(True)
-        self.progress.setMinimumWidth(120)
+        self.progress.setMinimumWidth(80)  # the row fits a 1366-px screen's dock
         run_row = QHBoxLayout()
         run_row.setContentsMargins(0, 0, 0, 0)
         run_row.addWidget(QLabel("Draws"))
@@ -522,8 +522,10 @@ class UncertaintyPanel(QWidget):
         self.histogram.setBackground("w")
         self.histogram.setMinimumHeight(140)
         plot = self.histogram.getPlotItem()
-        plot.setTitle("Roll number at ejection: every draw's solutions (bars), the nominal "
-                      "case's (dashed)", color="#202020", size="9pt")
+        # Short enough for a narrow dock; the tooltip says what the lines are.
+        plot.setTitle("Ejection roll number, all draws", color="#202020", size="9pt")
+        self.histogram.setToolTip("Bars: every solution of every draw, as a share of the "
+                                  "draws. Dashed lines: the nominal case's solutions.")
         for name in ("left", "bottom"):
             axis = plot.getAxis(name)
             axis.setPen(pg.mkPen("#202020"))
@@ -1001,6 +1003,12 @@ class UncertaintyPanel(QWidget):
     def _show_result(self) -> None:
         result = self._shown_run = self.last_result
         self._update_out_of_date()
+        if result is not None and not self.running:
+            # The run's own draws and seed, so that Run makes it again exactly
+            # (a seed a spin box cannot hold, from the command line, is left out).
+            for box, value in ((self.draws_box, result.draws), (self.seed_box, result.seed)):
+                if box.minimum() <= value <= box.maximum():
+                    box.setValue(value)
         if result is None:
             self.summary_label.setText("No run yet: set the uncertain inputs, then Run.")
             self.histogram_curve.setData([], [], stepMode="center")

@@ -370,6 +370,7 @@ def test_a_case_opened_with_a_run_shows_it(qtbot, document, selection, mc_result
     qtbot.addWidget(panel)
     assert panel.last_result is mc_result
     assert "300 draws (seed 1)" in panel.summary_label.text()
+    assert (panel.draws_box.value(), panel.seed_box.value()) == (300, 1)  # Run repeats it
     assert panel.clusters_table.rowCount() == len(mc_result.clusters)
     assert not panel.out_of_date
     moved = edit.set_field(document.case, "vehicle.cg_height", document.case.vehicle.cg_height
