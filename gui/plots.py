@@ -36,6 +36,7 @@ from core.uncertainty import UncertaintyResult, baseline_candidates
 from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
+from .lineset import LineSet
 from .pgutil import RangeFrame, cache_plot_furniture, set_data, settle, span
 from .selection import Selection
 
@@ -218,9 +219,11 @@ class PlotsPanel(QWidget):
     """Figs 3–6 of the paper over the roll number, linked to one selection.
 
     ``plots`` maps ``"roll_rate"``, ``"yaw"``, ``"longitudinal"`` and
-    ``"lateral"`` to their :class:`pyqtgraph.PlotWidget`; ``curves[plot][key]``
-    holds each line (key a :class:`~core.result.Curves` field, ``"rest"`` the
-    actual point of rest, ``"templates"`` the template markers);
+    ``"lateral"`` to their :class:`pyqtgraph.PlotWidget`; ``lines[plot]`` (and
+    ``lines["yaw_rate"]``, on the yaw plot's right axis) draws the plot's lines
+    from :class:`~core.result.Curves` (:meth:`line_data` gives one back);
+    ``curves[plot][key]`` holds its other items (``"rest"`` the actual point of
+    rest, ``"templates"`` the template markers);
     ``solution_markers`` and ``candidate_markers`` map ``"longitudinal"`` and
     ``"lateral"`` to their scatter items; ``cursors`` the vertical cursor line
     of each plot; ``stale_mark`` the banner shown while the case has problems;
@@ -255,6 +258,10 @@ class PlotsPanel(QWidget):
 
         self.plots: dict[str, pg.PlotWidget] = {}
         self.curves: dict[str, dict[str, pg.PlotDataItem]] = {}
+        self.lines: dict[str, LineSet] = {}
+        self.legend_samples: dict[str, pg.PlotDataItem] = {}
+        self._line_traces: dict[str, tuple[Trace, ...]] = {}
+        self._line_of: dict[tuple[str, str], tuple[str, int]] = {}
         self.cursors: dict[str, pg.InfiniteLine] = {}
         self.legends: dict[str, pg.LegendItem] = {}
         self.solution_markers: dict[str, pg.ScatterPlotItem] = {}
@@ -388,20 +395,28 @@ class PlotsPanel(QWidget):
         item.legend = legend  # PlotItem.addItem lists named items in ``legend``
         return legend
 
-    def _line(self, name: str, trace: Trace, view: pg.ViewBox | None = None) -> pg.PlotDataItem:
-        # Drawing about two samples a pixel, not all ~6000, makes a paint several
-        # times faster and looks the same ("peak" would thicken steep lines).
-        item = pg.PlotDataItem(pen=trace.pen, name=trace.label, connect="finite",
-                               antialias=True, autoDownsampleFactor=2.0)
-        if view is None:
-            self.plots[name].getPlotItem().addItem(item, ignoreBounds=True)
-        else:
-            view.addItem(item, ignoreBounds=True)
-            self.legends[name].addItem(item, trace.label)
-        item.setClipToView(True)  # after addItem, which sets the plot's own modes
-        item.setDownsampling(auto=True, method="subsample")
-        self.curves[name][trace.key] = item
-        return item
+    def _lines(self, name: str, traces: tuple[Trace, ...], view: pg.ViewBox | None = None,
+               key: str | None = None) -> LineSet:
+        """The lines of ``traces`` as one :class:`LineSet` in plot ``name`` (or
+        ``view``), each listed in the legend by a sample item of its pen."""
+        lines = LineSet([t.pen for t in traces])
+        target = self.plots[name].getPlotItem() if view is None else view
+        target.addItem(lines, ignoreBounds=True)
+        key = key or name
+        self.lines[key] = lines
+        self._line_traces[key] = traces
+        for index, trace in enumerate(traces):
+            sample = pg.PlotDataItem(pen=trace.pen)  # never drawn: the legend's entry
+            self.legends[name].addItem(sample, trace.label)
+            self.legend_samples[trace.key] = sample
+            self._line_of[(name, trace.key)] = (key, index)
+        return lines
+
+    def line_data(self, name: str, key: str) -> tuple[FloatArray, FloatArray]:
+        """The full samples (|roll number|, value in the case's units) of the
+        line ``key`` (a :class:`~core.result.Curves` field) of plot ``name``."""
+        lines, index = self._line_of[(name, key)]
+        return self.lines[lines].data(index)
 
     def _markers(self, name: str, key: str, label: str, colour: str, symbol: str = "o",
                  view: pg.ViewBox | None = None) -> pg.PlotDataItem:
@@ -418,12 +433,12 @@ class PlotsPanel(QWidget):
 
     def _build_roll_rate(self) -> None:
         self._markers("roll_rate", "templates", "roll rate, templates (before κ)", ORANGE, "s")
-        self._line("roll_rate", ROLL_RATE_TRACE)
+        self._lines("roll_rate", (ROLL_RATE_TRACE,))
 
     def _build_yaw(self) -> None:
         item = self.plots["yaw"].getPlotItem()
         self._markers("yaw", "templates", "yaw at templates", GREY, "s")
-        self._line("yaw", YAW_TRACE)
+        self._lines("yaw", (YAW_TRACE,))
         # Yaw rate on the right axis: a second view sharing the x axis.
         self.yaw_rate_view = pg.ViewBox()
         item.showAxis("right")
@@ -433,13 +448,12 @@ class PlotsPanel(QWidget):
         self.yaw_rate_view.setXLink(item)
         self._markers("yaw", "templates_rate", "rate at templates", ORANGE, "t",
                       view=self.yaw_rate_view)
-        self._line("yaw", YAW_RATE_TRACE, view=self.yaw_rate_view)
+        self._lines("yaw", (YAW_RATE_TRACE,), view=self.yaw_rate_view, key="yaw_rate")
         item.vb.sigResized.connect(self._on_yaw_resized)
         self._on_yaw_resized()
 
     def _build_rest_plot(self, name: str) -> None:
-        for trace in LINE_TRACES[name]:
-            self._line(name, trace)
+        self._lines(name, LINE_TRACES[name])
         rest = pg.PlotDataItem(pen=REST_PEN, name="actual POR", antialias=True)
         self.plots[name].getPlotItem().addItem(rest, ignoreBounds=True)
         self.curves[name]["rest"] = rest
@@ -618,13 +632,17 @@ class PlotsPanel(QWidget):
         x = self._roll
         self._hover = {name: [] for name in PLOT_NAMES}
         drawn: dict[str, list[FloatArray]] = {name: [] for name in self.frames}
+        values: dict[str, FloatArray] = {}
         for name, traces in LINE_TRACES.items():
             for trace in traces:
                 y = np.asarray(getattr(curves, trace.key), dtype=float) / system.factor(
                     trace.quantity)
-                self.curves[name][trace.key].setData(x, y, connect="finite")
+                values[trace.key] = y
                 self._hover[name].append((trace.label, trace.quantity, y))
-                drawn["yaw_rate" if trace is YAW_RATE_TRACE else name].append(y)
+        for key, traces in self._line_traces.items():
+            ys = [values[t.key] for t in traces]
+            self.lines[key].set_data(x, ys)
+            drawn[key].extend(ys)
 
         rows = result.templates
         tx = np.array([abs(r.roll_number) for r in rows], dtype=float)
@@ -638,10 +656,10 @@ class PlotsPanel(QWidget):
         set_data(self.curves["roll_rate"]["templates"], tx, at_templates["roll_rate"])
         set_data(self.curves["yaw"]["templates"], tx, at_templates["yaw"])
         set_data(self.curves["yaw"]["templates_rate"], tx, at_templates["yaw_rate"])
-        for name, values in at_templates.items():
-            drawn[name].append(values)
+        for name, marks in at_templates.items():
+            drawn[name].append(marks)
         kappa_text = f"roll rate, interpolated × κ = {result.vehicle.roll_rate_scale:.4f}"
-        kappa_label = self.legends["roll_rate"].getLabel(self.curves["roll_rate"]["roll_rate"])
+        kappa_label = self.legends["roll_rate"].getLabel(self.legend_samples["roll_rate"])
         if kappa_label.text != kappa_text:  # a new text lays the legend out again
             kappa_label.setText(kappa_text)
 

@@ -40,6 +40,12 @@ def _data(item):
     return np.asarray(x), np.asarray(y)
 
 
+def _line(panel, name, key):
+    """A line's full samples, as the plot was given them."""
+    x, y = panel.line_data(name, key)
+    return np.asarray(x), np.asarray(y)
+
+
 def _widget_pos(panel, name, x, y, view=None):
     """Where data point (x, y) of plot ``name`` is in its viewport [px]."""
     widget = panel.plots[name]
@@ -61,15 +67,15 @@ def test_rest_plots_carry_the_results_curves_in_feet(panel, document):
     roll = np.abs(result.curves.roll_number)
     for name, axis in (("longitudinal", "x"), ("lateral", "y")):
         for key in (f"vehicle_{axis}", f"land_{axis}", f"por_min_{axis}", f"por_max_{axis}"):
-            x, y = _data(panel.curves[name][key])
+            x, y = _line(panel, name, key)
             np.testing.assert_allclose(x, roll)
             np.testing.assert_allclose(y, getattr(result.curves, key) / FOOT, equal_nan=True)
-        assert np.isnan(_data(panel.curves[name][f"por_min_{axis}"])[1]).any()  # gaps
+        assert np.isnan(_line(panel, name, f"por_min_{axis}")[1]).any()  # gaps
     # Fig 3: template rates before κ as markers, the κ-scaled curve as the line.
     x, y = _data(panel.curves["roll_rate"]["templates"])
     np.testing.assert_allclose(x, [abs(r.roll_number) for r in result.templates])
     np.testing.assert_allclose(y, np.degrees([r.roll_rate for r in result.templates]))
-    np.testing.assert_allclose(_data(panel.curves["roll_rate"]["roll_rate"])[1],
+    np.testing.assert_allclose(_line(panel, "roll_rate", "roll_rate")[1],
                                np.degrees(result.curves.roll_rate))
     assert panel.plots["longitudinal"].getPlotItem().getAxis("bottom").labelText == (
         "roll number (rolls, left-side leading)")
@@ -154,12 +160,12 @@ def test_x_axes_are_linked(panel):
 
 
 def test_an_invalid_edit_keeps_the_last_result_marked_stale(qtbot, panel, document):
-    before = _data(panel.curves["longitudinal"]["por_min_x"])[1].copy()
+    before = _line(panel, "longitudinal", "por_min_x")[1].copy()
     assert panel.stale_mark.isHidden()
     with qtbot.waitSignal(document.problems_changed):
         document.edit(edit.set_field(document.case, "vehicle.drag_factor", 0.0), "μ")
     assert document.stale
-    np.testing.assert_array_equal(_data(panel.curves["longitudinal"]["por_min_x"])[1], before)
+    np.testing.assert_array_equal(_line(panel, "longitudinal", "por_min_x")[1], before)
     assert panel.stale_mark.isVisible()
     assert "stale" in panel.stale_mark.text()
     assert "stale" in panel.plots["lateral"].getPlotItem().titleLabel.text
@@ -189,7 +195,7 @@ def test_si_units_show_metres(qtbot, panel, document):
         label = panel.plots[name].getPlotItem().getAxis("left").labelText
         assert "(m)" in label
         assert "(ft)" not in label
-    np.testing.assert_allclose(_data(panel.curves["longitudinal"]["vehicle_x"])[1],
+    np.testing.assert_allclose(_line(panel, "longitudinal", "vehicle_x")[1],
                                document.result.curves.vehicle_x)
     assert "(deg/s)" in panel.plots["roll_rate"].getPlotItem().getAxis("left").labelText
 
@@ -226,7 +232,7 @@ def _ranges(panel):
 def _shows(panel, name, key):
     """Whether every finite point of a curve lies inside its plot's view."""
     (x0, x1), (y0, y1) = panel.plots[name].getPlotItem().vb.viewRange()
-    x, y = _data(panel.curves[name][key])
+    x, y = _line(panel, name, key)
     keep = np.isfinite(y)
     return bool(((x[keep] >= x0) & (x[keep] <= x1) & (y[keep] >= y0) & (y[keep] <= y1)).all())
 
@@ -269,3 +275,35 @@ def test_a_zoom_survives_edits_until_auto_range_is_asked_for(qtbot, panel, docum
     vb.enableAutoRange()  # the "A" button
     panel.grab()
     assert vb.viewRange()[1][1] > (case.rest.x + 200 * FOOT) / FOOT
+
+
+# What the lines draw ---------------------------------------------------------------
+def test_thinned_keeps_every_gap_exactly():
+    from gui.lineset import thinned
+
+    y = np.arange(100.0)
+    y[10:20] = np.nan
+    y[55] = np.nan
+    keep = thinned(7, y, np.zeros(100))
+    assert {9, 10, 19, 20, 54, 55, 56, 99} <= set(keep.tolist())  # both sides of each edge
+    assert set(range(0, 100, 7)) <= set(keep.tolist())
+    drawn = y[keep]
+    # A break wherever the full curve breaks, and nowhere else.
+    assert (np.isnan(drawn[:-1]) != np.isnan(drawn[1:])).sum() == 4
+
+
+def test_lines_draw_about_two_samples_a_pixel_and_more_when_zoomed(qtbot, panel, document):
+    lines = panel.lines["longitudinal"]
+    full_x, full_y = panel.line_data("longitudinal", "por_min_x")
+    x, y = lines.drawn(2)  # the μ_min POR curve
+    width = panel.plots["longitudinal"].getPlotItem().vb.width()
+    assert len(x) < 3 * width < len(full_x)
+    assert np.isnan(y).any()  # the gaps are drawn as gaps
+    picked = np.searchsorted(full_x, x)
+    np.testing.assert_allclose(full_y[picked], y, equal_nan=True)
+    vb = panel.plots["longitudinal"].getPlotItem().vb
+    vb.setXRange(1.8, 2.1, padding=0.0)  # zoom in on the first solution
+    panel.grab()
+    zx, _ = lines.drawn(2)
+    inside = ((zx >= 1.8) & (zx <= 2.1)).sum()
+    assert inside > ((x >= 1.8) & (x <= 2.1)).sum()

@@ -1,0 +1,149 @@
+"""Several lines of one plot drawn by one graphics item.
+
+A plot of the point-of-rest curves draws four lines of ~6,000 samples each.
+As pyqtgraph items (one PlotDataItem per line) every edit costs four rounds
+of pyqtgraph's data handling, downsampling and per-item bookkeeping in the
+scene; drawn by one item, each line is one thinned QPainterPath: about two
+samples per pixel of the visible range (:func:`thinned` keeps every gap
+exact), rebuilt when the data, the range or the view's size change.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pyqtgraph as pg
+from numpy.typing import ArrayLike, NDArray
+from PySide6.QtCore import QRectF
+from PySide6.QtGui import QPainter, QPainterPath, QPen
+from PySide6.QtWidgets import QStyleOptionGraphicsItem, QWidget
+
+FloatArray = NDArray[np.float64]
+
+POINTS_PER_PIXEL = 2.0
+"""Samples drawn per pixel of the visible range (more looks the same, paints slower)."""
+
+MARGIN_PX = 3.0
+"""Room [px] around the data for the pens' width, in the item's bounds."""
+
+
+def thinned(stride: int, *curves: ArrayLike) -> NDArray[np.intp]:
+    """Indices of every ``stride``-th sample of curves sampled together, plus
+    what keeps each curve's gaps exact: the samples on both sides of each
+    edge between numbers and NaN (a line drawn with ``connect="finite"``
+    then breaks where the full curve breaks), and the last sample."""
+    first = np.asarray(curves[0])
+    keep = np.zeros(first.size, dtype=bool)
+    keep[::max(1, stride)] = True
+    if first.size:
+        keep[-1] = True
+    for curve in curves:
+        gap = np.isnan(np.asarray(curve, dtype=float))
+        edges = np.flatnonzero(gap[1:] != gap[:-1])
+        keep[edges] = True
+        keep[edges + 1] = True
+    return np.flatnonzero(keep)
+
+
+class LineSet(pg.GraphicsObject):
+    """Lines over one x (one pen each), drawn as one item; NaN breaks a line.
+
+    ``set_data(x, ys)`` gives the full-resolution samples; ``data(i)`` gives
+    line ``i``'s back; ``drawn(i)`` the thinned samples its path draws.
+    """
+
+    def __init__(self, pens: Sequence[QPen]) -> None:
+        super().__init__()
+        self._pens = list(pens)
+        self._x: FloatArray = np.zeros(0)
+        self._ys: list[FloatArray] = [np.zeros(0) for _ in self._pens]
+        self._keep: NDArray[np.intp] = np.zeros(0, dtype=np.intp)
+        self._paths: list[QPainterPath] = [QPainterPath() for _ in self._pens]
+        self._span = QRectF()  # the finite data's extent, in data coordinates
+        self._bounds = QRectF()
+        self._stride = 0
+
+    # Data --------------------------------------------------------------------
+    def set_data(self, x: ArrayLike, ys: Sequence[ArrayLike]) -> None:
+        """New samples: ``x`` and one array per pen, all of one length."""
+        self._x = np.asarray(x, dtype=float)
+        self._ys = [np.asarray(y, dtype=float) for y in ys]
+        finite = [y[np.isfinite(y)] for y in self._ys]
+        finite = [y for y in finite if y.size]
+        xs = self._x[np.isfinite(self._x)]
+        if xs.size and finite:
+            lo = min(float(y.min()) for y in finite)
+            hi = max(float(y.max()) for y in finite)
+            self._span = QRectF(float(xs.min()), lo, float(xs.max() - xs.min()), hi - lo)
+        else:
+            self._span = QRectF()
+        self._stride = 0
+        self._rebuild()
+
+    def data(self, index: int) -> tuple[FloatArray, FloatArray]:
+        """Line ``index``'s full samples (x, y)."""
+        return self._x, self._ys[index]
+
+    def drawn(self, index: int) -> tuple[FloatArray, FloatArray]:
+        """The samples line ``index``'s path goes through (x, y)."""
+        return self._x[self._keep], self._ys[index][self._keep]
+
+    # Thinning ----------------------------------------------------------------
+    def _view(self) -> pg.ViewBox | None:
+        view = self.getViewBox()  # the scene's view while the item is being added
+        return view if isinstance(view, pg.ViewBox) else None
+
+    def _wanted_stride(self) -> int:
+        view = self._view()
+        n = self._x.size
+        if view is None or n < 2 or self._span.width() <= 0.0:
+            return 1
+        (x0, x1), _ = view.viewRange()
+        shown = max(0.0, min(x1, self._span.right()) - max(x0, self._span.left()))
+        visible = n * shown / self._span.width()
+        pixels = max(1.0, float(view.width()))
+        return max(1, int(visible / (POINTS_PER_PIXEL * pixels)))
+
+    def _rebuild(self) -> None:
+        stride = self._wanted_stride()
+        if stride == self._stride:
+            self._place()
+            return
+        self._stride = stride
+        keep = self._keep = thinned(stride, *self._ys) if self._x.size else \
+            np.zeros(0, dtype=np.intp)
+        x = self._x[keep]
+        self._paths = [pg.arrayToQPath(x, y[keep], connect="finite") if keep.size
+                       else QPainterPath() for y in self._ys]
+        self._place()
+        self.update()
+
+    def _place(self) -> None:
+        """The bounds: the data with room for the pens, in data units."""
+        view = self._view()
+        dx = dy = 0.0
+        if view is not None:
+            px, py = view.viewPixelSize()
+            dx, dy = MARGIN_PX * px, MARGIN_PX * py
+        bounds = self._span.adjusted(-dx, -dy, dx, dy) if not self._span.isNull() else QRectF()
+        if bounds != self._bounds:
+            self.prepareGeometryChange()
+            self._bounds = bounds
+
+    def viewRangeChanged(self) -> None:  # noqa: N802 (pyqtgraph's hook)
+        self._rebuild()
+
+    def viewTransformChanged(self) -> None:  # noqa: N802 (pyqtgraph's hook)
+        self._rebuild()
+
+    # Painting ----------------------------------------------------------------
+    def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
+        return self._bounds
+
+    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
+              widget: QWidget | None = None) -> None:
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        for pen, path in zip(self._pens, self._paths, strict=True):
+            painter.setPen(pen)
+            painter.drawPath(path)
