@@ -259,7 +259,7 @@ class PlotsPanel(QWidget):
         self.plots: dict[str, pg.PlotWidget] = {}
         self.curves: dict[str, dict[str, pg.PlotDataItem]] = {}
         self.lines: dict[str, LineSet] = {}
-        self.legend_samples: dict[str, pg.PlotDataItem] = {}
+        self.legend_samples: dict[str, pg.PlotCurveItem] = {}
         self._line_traces: dict[str, tuple[Trace, ...]] = {}
         self._line_of: dict[tuple[str, str], tuple[str, int]] = {}
         self.cursors: dict[str, pg.InfiniteLine] = {}
@@ -406,7 +406,7 @@ class PlotsPanel(QWidget):
         self.lines[key] = lines
         self._line_traces[key] = traces
         for index, trace in enumerate(traces):
-            sample = pg.PlotDataItem(pen=trace.pen)  # never drawn: the legend's entry
+            sample = pg.PlotCurveItem(pen=trace.pen)  # never drawn: the legend's entry
             self.legends[name].addItem(sample, trace.label)
             self.legend_samples[trace.key] = sample
             self._line_of[(name, trace.key)] = (key, index)
