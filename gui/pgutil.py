@@ -8,6 +8,7 @@ from typing import Final
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import ArrayLike
+from PySide6.QtCore import QRectF
 from PySide6.QtWidgets import QGraphicsItem
 
 Span = tuple[float, float]
@@ -129,3 +130,22 @@ def cache_plot_furniture(plot: pg.PlotItem) -> None:
     if plot.legend is not None:
         parts.append(plot.legend)
     cache_static(*parts)
+
+
+class Markers(pg.ScatterPlotItem):
+    """A ScatterPlotItem that works its bounds out once per change.
+
+    The scene asks every item for its bounds several times a paint, and a
+    scatter item works them out each time from its data and the pixel size;
+    pyqtgraph starts a new ``bounds`` list whenever either changes, so the
+    rectangle is kept for as long as that list is the same one.
+    """
+
+    _rect = QRectF()
+    _rect_for: object = None
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
+        if self._rect_for is not self.bounds:
+            self._rect = super().boundingRect()
+            self._rect_for = self.bounds
+        return self._rect

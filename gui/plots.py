@@ -37,7 +37,7 @@ from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
 from .lineset import LineSet
-from .pgutil import RangeFrame, cache_plot_furniture, set_data, settle, span
+from .pgutil import Markers, RangeFrame, cache_plot_furniture, set_data, settle, span
 from .selection import Selection
 
 FloatArray = NDArray[np.float64]
@@ -257,7 +257,7 @@ class PlotsPanel(QWidget):
         self._hover: dict[str, list[tuple[str, Quantity, FloatArray]]] = {}
 
         self.plots: dict[str, pg.PlotWidget] = {}
-        self.curves: dict[str, dict[str, pg.PlotDataItem]] = {}
+        self.curves: dict[str, dict[str, pg.PlotDataItem | Markers]] = {}
         self.lines: dict[str, LineSet] = {}
         self.legend_samples: dict[str, pg.PlotCurveItem] = {}
         self._line_traces: dict[str, tuple[Trace, ...]] = {}
@@ -375,7 +375,7 @@ class PlotsPanel(QWidget):
 
     def _build_baseline(self) -> None:
         item = self.plots["longitudinal"].getPlotItem()
-        self.baseline_markers = pg.ScatterPlotItem(
+        self.baseline_markers = Markers(
             symbol="t", size=11, pen=pg.mkPen(BASELINE_GREY, width=1.0),
             brush=pg.mkBrush(170, 170, 170, 230), name=BASELINE_LABEL, antialias=True)
         self.baseline_markers.setZValue(15)  # over the candidates' circles, under the stars
@@ -419,10 +419,9 @@ class PlotsPanel(QWidget):
         return self.lines[lines].data(index)
 
     def _markers(self, name: str, key: str, label: str, colour: str, symbol: str = "o",
-                 view: pg.ViewBox | None = None) -> pg.PlotDataItem:
-        item = pg.PlotDataItem(pen=None, symbol=symbol, symbolSize=8, name=label,
-                               symbolPen=pg.mkPen(INK, width=1), symbolBrush=pg.mkBrush(colour),
-                               antialias=True)
+                 view: pg.ViewBox | None = None) -> Markers:
+        item = Markers(symbol=symbol, size=8, name=label, pen=pg.mkPen(INK, width=1),
+                       brush=pg.mkBrush(colour), antialias=True)
         if view is None:
             self.plots[name].getPlotItem().addItem(item, ignoreBounds=True)
         else:
@@ -457,12 +456,12 @@ class PlotsPanel(QWidget):
         rest = pg.PlotDataItem(pen=REST_PEN, name="actual POR", antialias=True)
         self.plots[name].getPlotItem().addItem(rest, ignoreBounds=True)
         self.curves[name]["rest"] = rest
-        candidates = pg.ScatterPlotItem(symbol="o", size=8, pen=pg.mkPen(INK, width=1.2),
+        candidates = Markers(symbol="o", size=8, pen=pg.mkPen(INK, width=1.2),
                                         brush=pg.mkBrush(255, 255, 255, 0), name="candidates",
                                         antialias=True)
         self.plots[name].getPlotItem().addItem(candidates, ignoreBounds=True)
         self.candidate_markers[name] = candidates
-        solutions = pg.ScatterPlotItem(symbol="star", size=SOLUTION_SIZE,
+        solutions = Markers(symbol="star", size=SOLUTION_SIZE,
                                        pen=pg.mkPen(INK, width=1.2), brush=pg.mkBrush(ORANGE),
                                        name="solutions", hoverable=True,
                                        hoverPen=pg.mkPen(CURSOR, width=2), antialias=True)

@@ -7,6 +7,7 @@ the plots show is the Result's value divided by one foot.
 from __future__ import annotations
 
 import numpy as np
+import pyqtgraph as pg
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QMouseEvent
@@ -36,7 +37,7 @@ def _edit(qtbot, document, case, text="edit"):
 
 
 def _data(item):
-    x, y = item.getOriginalDataset()
+    x, y = item.getData() if isinstance(item, pg.ScatterPlotItem) else item.getOriginalDataset()
     return np.asarray(x), np.asarray(y)
 
 
