@@ -419,7 +419,7 @@ class UncertaintyPanel(QWidget):
         header = self.table.horizontalHeader()
         header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
         header.setStretchLastSection(True)
-        for column, width in enumerate((142, 90, 50, 50, 50, 50, 40, 66)):
+        for column, width in enumerate((128, 86, 50, 50, 50, 50, 40, 66)):  # fits 1366 px
             self.table.setColumnWidth(column, width)
         tips = {"Case value": "The case's own value of the input (a normal distribution is "
                               "centred on it)",
