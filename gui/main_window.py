@@ -44,6 +44,7 @@ from resources import resource
 
 from .autosave import Autosaver, default_folder
 from .document import Document
+from .paper import PAPERS, default_paper
 from .parameters import ParametersPanel
 from .plots import PlotsPanel
 from .selection import Selection
@@ -516,8 +517,6 @@ class MainWindow(QMainWindow):
 
     def paper(self) -> str:
         """The report's paper, "letter" or "a4": the user's choice, else the locale's."""
-        from .report import PAPERS, default_paper
-
         chosen = QSettings().value("report/paper", default_paper())
         return chosen if isinstance(chosen, str) and chosen in PAPERS else default_paper()
 

@@ -67,11 +67,10 @@ from core.tables import (
 from core.text import direction_name
 from core.units import Quantity, UnitSystem, tidy, unit_system
 
+from .paper import PAPERS, default_paper
+
 FloatArray = NDArray[np.float64]
 Align = Literal["left", "right", "center"]
-
-PAPERS: Final = ("letter", "a4")
-"""The paper sizes a report is laid out for (portrait)."""
 
 PAGE_SIZES: Final = {"letter": QPageSize.PageSizeId.Letter, "a4": QPageSize.PageSizeId.A4}
 
@@ -125,14 +124,6 @@ def ensure_app() -> QGuiApplication:
     created = QApplication([sys.argv[0] if sys.argv else "otm"])
     _APP.append(created)
     return created
-
-
-def default_paper() -> str:
-    """"letter" where the system's measurement system is US, else "a4"."""
-    from PySide6.QtCore import QLocale
-
-    us = QLocale.system().measurementSystem() == QLocale.MeasurementSystem.ImperialUSSystem
-    return "letter" if us else "a4"
 
 
 def page_layout(paper: str | QPageSize) -> QPageLayout:
