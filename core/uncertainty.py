@@ -685,7 +685,7 @@ def run_uncertainty(case: Case, draws: int, seed: int | None = None, *,
     if isinstance(draws, bool) or not isinstance(draws, int) or draws < 1:
         raise ValueError(f"draws must be a whole number of at least 1 (is {draws!r})")
     if seed is None:
-        seed = secrets.randbits(32)
+        seed = secrets.randbits(31)  # fits the application's seed box (a signed int)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ValueError(f"seed must be a whole number ≥ 0 (is {seed!r})")
     check(case)
