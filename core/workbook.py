@@ -699,25 +699,31 @@ class _Book:
                 return title
         return None
 
-    def rows(self, name: str, limit: int = MAX_ROWS, strict: bool = True) -> list[list[_Cell]]:
-        """The first ``limit`` rows of a worksheet, each as MAX_COLUMNS cells.
+    def rows(self, name: str, limit: int = MAX_ROWS, strict: bool = True,
+             columns: int = MAX_COLUMNS, formulas: bool = True) -> list[list[_Cell]]:
+        """The first ``limit`` rows of a worksheet, each as ``columns`` cells.
 
         With ``strict``, a sheet with anything in row ``limit + 1`` is refused.
+        Without ``formulas`` only the saved values are read (one pass over the
+        sheet's XML instead of two: for a long sheet of numbers).
         """
         ws_f, ws_v = self.formulas[name], self.values[name]
         with self.guard():
             # Values first: a huge sheet is refused before it is parsed a second time.
-            values = list(ws_v.iter_rows(max_row=limit + 1, max_col=MAX_COLUMNS))
+            values = list(ws_v.iter_rows(max_row=limit + 1, max_col=columns))
         if len(values) > limit:
             if strict and any(c.value is not None for c in values[limit]):
                 raise CaseError([Problem(name, f"the sheet has more than {limit:,} rows; a "
                                          "case or a template table is far smaller. Is this "
                                          "the right workbook?")], self.source)
             del values[limit:]
+        if not formulas:
+            return [[_EMPTY if v.value is None else _Cell(v.value, None, v.data_type == "e")
+                     for v in row] for row in values]
         out: list[list[_Cell]] = []
         with self.guard():
-            formulas = ws_f.iter_rows(max_row=max(len(values), 1), max_col=MAX_COLUMNS)
-            for f_row, v_row in zip(formulas, values, strict=False):
+            formula_rows = ws_f.iter_rows(max_row=max(len(values), 1), max_col=columns)
+            for f_row, v_row in zip(formula_rows, values, strict=False):
                 cells = []
                 for f, v in zip(f_row, v_row, strict=False):
                     if f.value is None and v.value is None:
@@ -1337,7 +1343,8 @@ def _read_case_book(book: _Book, source: str) -> tuple[Case, list[str]]:
         solutions = book.find(SHEET_RUN_SOLUTIONS)
         try:
             run = read_run_sheets(book.rows(run_sheet), book.rows(
-                solutions, MAX_SOLUTION_ROWS + HEADER_ROW) if solutions else None,
+                solutions, MAX_SOLUTION_ROWS + HEADER_ROW, columns=3, formulas=False)
+                if solutions else None,
                 HEADER_ROW, system, case.units)
         except (RecordError, CaseError) as exc:
             detail = exc.describe() if isinstance(exc, CaseError) else str(exc)

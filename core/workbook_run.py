@@ -23,7 +23,7 @@ import numpy as np
 from openpyxl.styles import Font
 from openpyxl.utils import get_column_letter
 
-from .saved_run import RecordError, run_from_dict
+from .saved_run import ROLL_DECIMALS, RecordError, run_from_dict
 from .uncertainty import STATISTIC_ROWS, UncertaintyResult
 from .units import UnitSystem
 
@@ -95,12 +95,17 @@ def write_run_sheets(writer: Any, run: UncertaintyResult, summary_ws: Any,
                        "the draw, its cluster (as on the Monte Carlo sheet) and its roll "
                        "number")
     writer.header(solutions_ws, ["Draw", "Cluster", "Roll number (roll #)"], [10, 10, 22])
-    first = header_row + 1
-    for k, (draw, cluster_index, roll) in enumerate(zip(
-            run.solution_draws, run.solution_clusters, run.roll_numbers, strict=True)):
-        writer.number(solutions_ws, first + k, 1, int(draw) + 1, "0")
-        writer.number(solutions_ws, first + k, 2, int(cluster_index) + 1, "0")
-        writer.number(solutions_ws, first + k, 3, float(roll), "0.000000", exact=True)
+    # Appended plain, without a style per cell: a 10,000-draw run has some
+    # 14,000 rows, and styling each cell would triple the save time. The roll
+    # numbers are kept to 1e-6 roll (saved_run.ROLL_DECIMALS), exact as written.
+    rolls = np.round(np.asarray(run.roll_numbers, dtype=float), ROLL_DECIMALS)
+    cell = solutions_ws.cell
+    for row, (draw, cluster_index, roll) in enumerate(zip(
+            run.solution_draws.tolist(), run.solution_clusters.tolist(), rolls.tolist(),
+            strict=True), start=header_row + 1):
+        cell(row=row, column=1, value=draw + 1)
+        cell(row=row, column=2, value=cluster_index + 1)
+        cell(row=row, column=3, value=roll)
 
 
 def _value(row: Sequence[Any], column: int) -> object:
