@@ -31,9 +31,7 @@ def span(*values: ArrayLike) -> Span | None:
     lo, hi = math.inf, -math.inf
     for v in values:
         a = np.asarray(v, dtype=float).ravel()
-        if a.size == 0:
-            continue
-        if np.isnan(a).all():
+        if a.size == 0 or np.isnan(a).all():
             continue
         a_lo, a_hi = float(np.nanmin(a)), float(np.nanmax(a))
         if math.isfinite(a_lo):

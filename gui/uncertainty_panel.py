@@ -1009,8 +1009,14 @@ class UncertaintyPanel(QWidget):
             for box, value in ((self.draws_box, result.draws), (self.seed_box, result.seed)):
                 if box.minimum() <= value <= box.maximum():
                     box.setValue(value)
+            if self.state != "cancelled":  # a kept run shows as a finished one
+                self.progress.setRange(0, result.draws)
+                self.progress.setValue(result.draws)
+                self.progress.setFormat("%v / %m draws")
         if result is None:
             self.summary_label.setText("No run yet: set the uncertain inputs, then Run.")
+            if not self.running and self.state != "cancelled":
+                self.progress.setValue(0)
             self.histogram_curve.setData([], [], stepMode="center")
             self.clusters_table.setRowCount(0)
             self._fill_cluster_headers()

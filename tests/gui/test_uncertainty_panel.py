@@ -353,6 +353,7 @@ def test_a_finished_run_is_kept_with_the_case_as_one_undoable_step(qtbot, panel,
     document.undo_stack.undo()
     assert panel.last_result is None
     assert "No run yet" in panel.summary_label.text()
+    assert panel.progress.value() == 0
     assert panel.clusters_table.rowCount() == 0
     assert not document.modified
     document.undo_stack.redo()
@@ -371,6 +372,7 @@ def test_a_case_opened_with_a_run_shows_it(qtbot, document, selection, mc_result
     assert panel.last_result is mc_result
     assert "300 draws (seed 1)" in panel.summary_label.text()
     assert (panel.draws_box.value(), panel.seed_box.value()) == (300, 1)  # Run repeats it
+    assert panel.progress.value() == panel.progress.maximum() == 300
     assert panel.clusters_table.rowCount() == len(mc_result.clusters)
     assert not panel.out_of_date
     moved = edit.set_field(document.case, "vehicle.cg_height", document.case.vehicle.cg_height
