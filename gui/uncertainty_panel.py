@@ -72,6 +72,9 @@ from .parameters import INVALID_COLOR, NUMBERS
 from .selection import Selection
 from .solutions_table import display_units
 
+PROGRESS_FORMAT: Final = "%v / %m"
+"""The progress bar's text: draws solved of draws (short enough for a narrow bar)."""
+
 # Inputs ---------------------------------------------------------------------
 
 
@@ -478,8 +481,9 @@ class UncertaintyPanel(QWidget):
         self.progress = QProgressBar()
         self.progress.setRange(0, DEFAULT_DRAWS)
         self.progress.setValue(0)
-        self.progress.setFormat("%v / %m draws")
+        self.progress.setFormat(PROGRESS_FORMAT)
         self.progress.setTextVisible(True)
+        self.progress.setToolTip("Draws solved, of the draws of the run")
         self.progress.setMinimumWidth(80)  # the row fits a 1366-px screen's dock
         run_row = QHBoxLayout()
         run_row.setContentsMargins(0, 0, 0, 0)
@@ -905,7 +909,7 @@ class UncertaintyPanel(QWidget):
         self._cancel_event = cancel
         self.progress.setRange(0, draws)
         self.progress.setValue(0)
-        self.progress.setFormat("%v / %m draws")
+        self.progress.setFormat(PROGRESS_FORMAT)
         self._set_state("running")
 
         def work() -> None:
@@ -1012,7 +1016,7 @@ class UncertaintyPanel(QWidget):
             if self.state != "cancelled":  # a kept run shows as a finished one
                 self.progress.setRange(0, result.draws)
                 self.progress.setValue(result.draws)
-                self.progress.setFormat("%v / %m draws")
+                self.progress.setFormat(PROGRESS_FORMAT)
         if result is None:
             self.summary_label.setText("No run yet: set the uncertain inputs, then Run.")
             if not self.running and self.state != "cancelled":
