@@ -158,8 +158,10 @@ class MainWindow(QMainWindow):
         left = max(575, int(width * 0.42))  # the ten Table 1 columns fit
         self.resizeDocks([self.templates_dock], [left], Qt.Orientation.Horizontal)
         self.resizeDocks([self.solutions_dock], [int(height * 0.34)], Qt.Orientation.Vertical)
+        # Table 2's fifteen columns need about 680 px; the trajectory gets the rest.
+        table = max(int(width * 0.5), 690)
         self.resizeDocks([self.solutions_dock, self.trajectory_dock],
-                         [int(width * 0.5), int(width * 0.5)], Qt.Orientation.Horizontal)
+                         [table, width - table], Qt.Orientation.Horizontal)
 
     def _save_layout(self) -> None:
         settings = QSettings()
