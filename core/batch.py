@@ -44,21 +44,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .case import Case, Rest, Slide, Template
-from .ejection import EjectionStates
-from .flight import flight, slide_energy, throw
+from .ejection import EjectionStates, ejections
 from .occupant import (
-    angular_velocity,
-    attitude,
     ejection_roll_angle,
-    occupant_velocity,
-    radial_speed,
     relative_roll,
-    seat_offset,
 )
 from .refine import find_minima
 from .solutions import EDGE, MAX_STEP, TIME_TOLERANCE, miss
 from .units import G
-from .vehicle import GAUSS_NODES, GAUSS_WEIGHTS, KNOT_SPACING
+from .vehicle import GAUSS_NODES, GAUSS_WEIGHTS, KNOT_SPACING, VehicleState, hermite_pieces
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -415,13 +409,13 @@ class BatchModel:
         vx, vy = speed * ca, speed * sa  # Eqs. (6), (7)
         with np.errstate(divide="ignore", invalid="ignore"):
             self._coef = np.column_stack([
-                *_hermite(hi - lo, x_lo, next_knot(x_lo, x_end), vx,
+                *hermite_pieces(hi - lo, x_lo, next_knot(x_lo, x_end), vx,
                           next_knot(vx, speed_end * np.cos(alpha_end))),
-                *_hermite(hi - lo, y_lo, next_knot(y_lo, y_end), vy,
+                *hermite_pieces(hi - lo, y_lo, next_knot(y_lo, y_end), vy,
                           next_knot(vy, speed_end * np.sin(alpha_end)))])
 
     # The chain ------------------------------------------------------------
-    def vehicle_state(self, draw: IntArray, t: FloatArray) -> tuple[FloatArray, ...]:
+    def vehicle_state(self, draw: IntArray, t: FloatArray) -> VehicleState:
         """x, y, ẋ, ẏ, ṡ, s, θ, ψ, κθ̇, ψ̇ of each (draw, time) pair (1-D arrays)."""
         k = self.locate(draw, t)
         row = draw * (self.templates - 1) + k
@@ -448,8 +442,8 @@ class BatchModel:
             c = self._coef[g]
             x = ((c[:, 0] * d + c[:, 1]) * d + c[:, 2]) * d + c[:, 3]
             y = ((c[:, 4] * d + c[:, 5]) * d + c[:, 6]) * d + c[:, 7]
-        return (x, y, speed * ca, speed * sa, speed, distance,  # Eqs. (6), (7)
-                roll, yaw, roll_rate, yaw_rate)
+        return VehicleState(x, y, speed * ca, speed * sa, speed, distance,  # Eqs. (6), (7)
+                            roll, yaw, roll_rate, yaw_rate)
 
     def roll_angle(self, draw: IntArray, t: FloatArray) -> FloatArray:
         """θ [rad] of each (draw, time), piecewise linear through the templates."""
@@ -475,36 +469,11 @@ class BatchModel:
         t = t.ravel()
         draw = np.broadcast_to(np.asarray(draw, dtype=np.intp), shape).ravel()
         bt = self.batch
-        x_v, y_v, vx_v, vy_v, speed, distance, roll, yaw, roll_rate, yaw_rate = (
-            self.vehicle_state(draw, t))
-        chi, rho, phi = bt.chi.take(draw), bt.rho.take(draw), bt.phi.take(draw)
-        delta = ejection_roll_angle(relative_roll(roll, _f(self.roll_direction.take(draw))),
-                                    self.portal)
-        rho_dot = radial_speed(delta, roll_rate, _f(rho), _f(bt.gamma.take(draw)))
-        att = attitude(roll, yaw, _f(phi))
-        seat = seat_offset(_f(chi), _f(rho), att)
-        omega = angular_velocity(roll_rate, att, yaw_rate)
-        vx, vy, vz = occupant_velocity((vx_v, vy_v), seat, omega, att,
-                                       _f(bt.chi_dot.take(draw)), rho_dot)
-        ez = bt.cg_height.take(draw) + seat[2]  # Eq. (33)
-        ok = (delta > 0.0) & (ez > 0.0)
-        nan = np.where(ok, 1.0, np.nan)
-        ex, ey = (x_v + seat[0]) * nan, (y_v + seat[1]) * nan  # Eq. (33)
-        vx, vy, vz, ez = vx * nan, vy * nan, vz * nan, ez * nan
-        h_max, vz_land, t_air = flight(ez, vz)
-        dx, dy = throw(vx, vy, t_air)
-        vh = np.hypot(vx, vy)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            inv = np.where(vh > 0.0, 1.0 / vh, 0.0)
-        ux = np.where(vh > 0.0, vx * inv, nan)
-        uy = vy * inv
-        states = EjectionStates(
-            t=t, vehicle_x=x_v, vehicle_y=y_v, vehicle_distance=distance,
-            vehicle_speed=speed, roll=roll, yaw=yaw, roll_rate=roll_rate, yaw_rate=yaw_rate,
-            delta_roll=delta, radial_speed=rho_dot, eject_x=ex, eject_y=ey, eject_z=ez,
-            vx=vx, vy=vy, vz=vz, admissible=np.asarray(ok), max_height=h_max, vz_land=vz_land,
-            air_time=t_air, land_x=ex + dx, land_y=ey + dy,
-            slide_energy=slide_energy(vh, vz_land), ux=ux, uy=uy)
+        states = ejections(
+            t, self.vehicle_state(draw, t), chi=bt.chi.take(draw), rho=bt.rho.take(draw),
+            phi=bt.phi.take(draw), chi_dot=bt.chi_dot.take(draw), gamma=bt.gamma.take(draw),
+            portal=self.portal, roll_direction=self.roll_direction.take(draw),
+            cg_height=bt.cg_height.take(draw))
         if len(shape) == 1:
             return states
         return EjectionStates(**{f.name: np.asarray(getattr(states, f.name)).reshape(shape)
@@ -698,16 +667,6 @@ class BatchModel:
         return BatchSolutions(draw=cd[sel], states=picked, miss=cD[sel], mu_slide=cmu[sel],
                               size=self.size, coarse_samples=evaluated,
                               fine_samples=int(ft.size), minima=int(idx.size))
-
-
-def _hermite(h: FloatArray, y0: FloatArray, y1: FloatArray, m0: FloatArray,
-             m1: FloatArray) -> tuple[FloatArray, ...]:
-    """Cubic Hermite pieces of width h from (y0, slope m0) to (y1, slope m1):
-    (c3, c2, c1, c0) in powers of (t − t0), as core.vehicle.hermite_coefficients."""
-    dy = y1 - y0
-    c2 = (3.0 * dy / h - 2.0 * m0 - m1) / h
-    c3 = (m0 + m1 - 2.0 * dy / h) / (h * h)
-    return c3, c2, m0, y0
 
 
 class Windows:

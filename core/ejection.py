@@ -7,6 +7,7 @@ from __future__ import annotations
 import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,10 +23,12 @@ from .occupant import (
     relative_roll,
     seat_offset,
 )
-from .vehicle import VehicleMotion
+from .vehicle import VehicleMotion, VehicleState
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+Number = float | FloatArray
+"""One case's value, or one value per ejection time (many cases at once)."""
 
 
 @dataclass(frozen=True)
@@ -118,35 +121,49 @@ class EjectionModel:
     def states(self, t: ArrayLike) -> EjectionStates:
         """Ejections at times ``t`` [s] (any shape)."""
         t = np.asarray(t, dtype=float)
-        veh = self.vehicle.state(t)
-        delta = ejection_roll_angle(relative_roll(veh.roll, self.vehicle.roll_direction),
-                                    self.portal)
-        rho_dot = radial_speed(delta, veh.roll_rate, self.rho, self.gamma)
-        att = attitude(veh.roll, veh.yaw, self.phi)
-        seat = seat_offset(self.chi, self.rho, att)
-        omega = angular_velocity(veh.roll_rate, att, veh.yaw_rate)
-        vx, vy, vz = occupant_velocity((veh.vx, veh.vy), seat, omega, att, self.chi_dot,
-                                       rho_dot)
-        ez = self.cg_height + seat[2]  # Eq. (33)
-        ok = (delta > 0.0) & (ez > 0.0)
-        nan = np.where(ok, 1.0, np.nan)
-        ex, ey = (veh.x + seat[0]) * nan, (veh.y + seat[1]) * nan  # Eq. (33)
-        vx, vy, vz, ez = vx * nan, vy * nan, vz * nan, ez * nan
-        h_max, vz_land, t_air = flight(ez, vz)
-        dx, dy = throw(vx, vy, t_air)
-        vh = np.hypot(vx, vy)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            inv = np.where(vh > 0.0, 1.0 / vh, 0.0)
-        ux = np.where(vh > 0.0, vx * inv, nan)
-        uy = vy * inv
-        return EjectionStates(
-            t=t, vehicle_x=veh.x, vehicle_y=veh.y, vehicle_distance=veh.distance,
-            vehicle_speed=veh.speed, roll=veh.roll, yaw=veh.yaw, roll_rate=veh.roll_rate,
-            yaw_rate=veh.yaw_rate, delta_roll=delta, radial_speed=rho_dot, eject_x=ex,
-            eject_y=ey, eject_z=ez, vx=vx, vy=vy, vz=vz, admissible=np.asarray(ok),
-            max_height=h_max, vz_land=vz_land, air_time=t_air, land_x=ex + dx, land_y=ey + dy,
-            slide_energy=slide_energy(vh, vz_land), ux=ux, uy=uy)
+        return ejections(t, self.vehicle.state(t), chi=self.chi, rho=self.rho, phi=self.phi,
+                         chi_dot=self.chi_dot, gamma=self.gamma, portal=self.portal,
+                         roll_direction=self.vehicle.roll_direction,
+                         cg_height=self.cg_height)
 
+
+def ejections(t: FloatArray, veh: VehicleState, *, chi: Number, rho: Number, phi: Number,
+              chi_dot: Number, gamma: Number, portal: str, roll_direction: Number,
+              cg_height: Number) -> EjectionStates:
+    """The occupant's ejection, flight and landing (Eqs 11–38) from the vehicle's
+    state ``veh`` at times ``t`` [s].
+
+    The occupant numbers [m, rad, m/s] are one case's floats, or arrays of the
+    shape of ``t`` (many cases at once, core.batch): every step is elementwise.
+    """
+    def num(value: Number) -> float:
+        return cast(float, value)  # core.occupant annotates floats; arrays broadcast alike
+
+    delta = ejection_roll_angle(relative_roll(veh.roll, num(roll_direction)), portal)
+    rho_dot = radial_speed(delta, veh.roll_rate, num(rho), num(gamma))
+    att = attitude(veh.roll, veh.yaw, num(phi))
+    seat = seat_offset(num(chi), num(rho), att)
+    omega = angular_velocity(veh.roll_rate, att, veh.yaw_rate)
+    vx, vy, vz = occupant_velocity((veh.vx, veh.vy), seat, omega, att, num(chi_dot), rho_dot)
+    ez = cg_height + seat[2]  # Eq. (33)
+    ok = (delta > 0.0) & (ez > 0.0)
+    nan = np.where(ok, 1.0, np.nan)
+    ex, ey = (veh.x + seat[0]) * nan, (veh.y + seat[1]) * nan  # Eq. (33)
+    vx, vy, vz, ez = vx * nan, vy * nan, vz * nan, ez * nan
+    h_max, vz_land, t_air = flight(ez, vz)
+    dx, dy = throw(vx, vy, t_air)
+    vh = np.hypot(vx, vy)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        inv = np.where(vh > 0.0, 1.0 / vh, 0.0)
+    ux = np.where(vh > 0.0, vx * inv, nan)
+    uy = vy * inv
+    return EjectionStates(
+        t=t, vehicle_x=veh.x, vehicle_y=veh.y, vehicle_distance=veh.distance,
+        vehicle_speed=veh.speed, roll=veh.roll, yaw=veh.yaw, roll_rate=veh.roll_rate,
+        yaw_rate=veh.yaw_rate, delta_roll=delta, radial_speed=rho_dot, eject_x=ex,
+        eject_y=ey, eject_z=ez, vx=vx, vy=vy, vz=vz, admissible=np.asarray(ok),
+        max_height=h_max, vz_land=vz_land, air_time=t_air, land_x=ex + dx, land_y=ey + dy,
+        slide_energy=slide_energy(vh, vz_land), ux=ux, uy=uy)
 
 CHUNK = 16384
 """Ejection times per block in :func:`rest_points`: small enough that a block's

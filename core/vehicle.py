@@ -118,12 +118,18 @@ def hermite_coefficients(t: FloatArray, value: FloatArray, slope: FloatArray) ->
     (t − t_i), the same as scipy's CubicHermiteSpline gives; written out here
     because importing scipy.interpolate costs half a second at start-up.
     """
-    h = np.diff(t)
-    dy = np.diff(value)
-    m0, m1 = slope[:-1], slope[1:]
+    return np.column_stack(hermite_pieces(np.diff(t), value[:-1], value[1:], slope[:-1],
+                                          slope[1:]))
+
+
+def hermite_pieces(h: FloatArray, y0: FloatArray, y1: FloatArray, m0: FloatArray,
+                   m1: FloatArray) -> tuple[FloatArray, ...]:
+    """Cubic Hermite pieces of width ``h`` from (y0, slope m0) to (y1, slope m1):
+    their coefficients (c3, c2, c1, c0) in powers of (t − t0)."""
+    dy = y1 - y0
     c2 = (3.0 * dy / h - 2.0 * m0 - m1) / h
     c3 = (m0 + m1 - 2.0 * dy / h) / (h * h)
-    return np.column_stack([c3, c2, m0, value[:-1]])
+    return c3, c2, m0, y0
 
 
 class VehicleState(NamedTuple):
