@@ -11,8 +11,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .units import Quantity, UnitSystem
+
+if TYPE_CHECKING:
+    from .result import VehicleSummary
 
 
 @dataclass(frozen=True)
@@ -122,3 +126,19 @@ def template_columns(path_input: str) -> tuple[Column, ...]:
         "point", "dt", "x", "y", "ds", "speed", "path_angle", "roll", "roll_rate", "yaw",
         "yaw_rate")
     return columns(TEMPLATE_COLUMNS, keys)
+
+
+def table1_sums(vehicle: VehicleSummary) -> dict[str, float]:
+    """The numbers of Table 1's Σ row [SI] by column key: the roll time under
+    Δt and the roll distance under Δs."""
+    return {"dt": vehicle.roll_time, "ds": vehicle.roll_distance}
+
+
+def table1_sum_texts(cols: tuple[Column, ...], vehicle: VehicleSummary,
+                     system: UnitSystem) -> list[str]:
+    """Table 1's Σ row as text in ``system``: "Σ" under the point number, the
+    sums (:func:`table1_sums`) to their column's decimals, blanks elsewhere."""
+    sums = table1_sums(vehicle)
+    return ["Σ" if c.key == "point" else
+            format_number(system.from_si(sums[c.key], c.quantity), c.decimals)
+            if c.key in sums else "" for c in cols]

@@ -12,6 +12,7 @@ from .tables import (
     Column,
     columns,
     format_number,
+    table1_sum_texts,
     template_columns,
 )
 from .units import unit_system
@@ -55,15 +56,7 @@ def solve_report(result: Result) -> str:
     out = [case.title or "(untitled case)", ""]
     out.append("Table 1: vehicle templates")
     cols = template_columns(case.path_input)
-    sigma = ["" for _ in cols]
-    for i, c in enumerate(cols):
-        if c.key == "point":
-            sigma[i] = "Σ"
-        elif c.key == "dt":
-            sigma[i] = show(v.roll_time, "time", 3)
-        elif c.key == "ds":
-            sigma[i] = show(v.roll_distance, "length", 1)
-    out += table(cols, result.templates, case.units, sigma)
+    out += table(cols, result.templates, case.units, table1_sum_texts(cols, v, system))
     out.append("")
     out.append(f"Trip speed {show(v.trip_speed, 'road_speed', 1)} {road}, "
                f"roll time {show(v.roll_time, 'time', 2)} s, "

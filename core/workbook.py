@@ -73,7 +73,7 @@ from .case import (
 from .casefile import FORMAT, MAX_FILE_BYTES, VERSION, case_from_dict, case_to_dict, write_atomic
 from .result import Result
 from .saved_run import RecordError
-from .tables import SOLUTION_COLUMNS, Column, template_columns
+from .tables import SOLUTION_COLUMNS, Column, table1_sums, template_columns
 from .text import direction_name
 from .units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
 from .workbook_run import (
@@ -427,14 +427,13 @@ class _Writer:
                 elif i < len(derived):
                     self.number(ws, row, j, col.value(derived[i], system), fmt)
         sigma = first + len(typed)
+        sums = table1_sums(result.vehicle) if result is not None else {}
         for j, col in enumerate(cols, 1):
             ws.cell(row=sigma, column=j).border = _TOP_RULE
             if col.key == "point":
                 self.text(ws, sigma, j, "Σ").font = _BOLD
-            elif result is not None and col.key == "dt":
-                self.number(ws, sigma, j, result.vehicle.roll_time, number_format(col.decimals))
-            elif result is not None and col.key == "ds":
-                self.number(ws, sigma, j, system.from_si(result.vehicle.roll_distance, "length"),
+            elif col.key in sums:
+                self.number(ws, sigma, j, system.from_si(sums[col.key], col.quantity),
                             number_format(col.decimals))
         self._summary(ws, sigma + 2)
 

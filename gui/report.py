@@ -62,6 +62,7 @@ from core.tables import (
     TEMPLATE_COLUMNS,
     Column,
     format_number,
+    table1_sum_texts,
     template_columns,
 )
 from core.text import direction_name
@@ -1910,14 +1911,7 @@ def table1_section(report: Report) -> list[Block]:
     res, case, s = report.result, report.case, report.system
     v = res.vehicle
     cols = template_columns(case.path_input)
-    sigma = ["" for _ in cols]
-    for i, c in enumerate(cols):
-        if c.key == "point":
-            sigma[i] = "Σ"
-        elif c.key == "dt":
-            sigma[i] = report.show(v.roll_time, "time", 3)
-        elif c.key == "ds":
-            sigma[i] = report.show(v.roll_distance, "length", 1)
+    sigma = table1_sum_texts(cols, v, s)
     rows = [[c.text(row, s) for c in cols] for row in res.templates]
     table = Table([Col(_header(c, s)) for c in cols], rows, footer=[sigma],
                   caption="Table 1: vehicle templates (θ̇ and ψ̇ are backward differences, "

@@ -33,7 +33,7 @@ from PySide6.QtGui import QColor, QFont, QGuiApplication, QPalette
 
 from core import Case, Problem
 from core.edit import TEMPLATE_FIELDS, set_template_values
-from core.tables import Column, format_number, template_columns
+from core.tables import Column, format_number, table1_sums, template_columns
 from core.units import SI, US, Quantity, UnitSystem, tidy, unit_system
 
 from .document import Document
@@ -394,12 +394,10 @@ class TemplateTableModel(QAbstractTableModel):
 
     def _summary_si(self, key: str) -> float | None:
         """The Σ row's number for column ``key`` [SI], None if it has none there."""
-        if key not in ("dt", "ds"):
-            return None
         result = self.document.result
         if result is None:
-            return math.nan
-        return result.vehicle.roll_time if key == "dt" else result.vehicle.roll_distance
+            return math.nan if key in ("dt", "ds") else None
+        return table1_sums(result.vehicle).get(key)
 
     def _faded(self, row: int, col: Column) -> bool:
         """A derived number from a result older than the case."""
