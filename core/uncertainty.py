@@ -881,6 +881,19 @@ def cli_text(case: Case, result: UncertaintyResult, as_json: bool = False) -> st
     return "\n".join(lines)
 
 
+def key_quantity(key: str) -> Quantity | None:
+    """What the block's entry ``key`` measures, which decides its unit
+    (``templates.<i>.<field>`` included); None for a key the block does not know."""
+    if key in _SCALARS:
+        return _SCALARS[key][1]
+    if key in _GROUPS:
+        return _GROUPS[key]
+    parts = key.split(".")
+    if len(parts) == 3 and parts[0] == "templates":
+        return _TEMPLATE_QUANTITY.get(parts[2])
+    return None
+
+
 def convert_block(block: Mapping[str, Any], from_units: str, to_units: str) -> dict[str, Any]:
     """The uncertainty block with its numbers re-expressed in ``to_units``.
 
@@ -891,15 +904,7 @@ def convert_block(block: Mapping[str, Any], from_units: str, to_units: str) -> d
     source, target = unit_system(from_units), unit_system(to_units)
     out: dict[str, Any] = {}
     for key, entry in block.items():
-        quantity: Quantity | None = None
-        if key in _SCALARS:
-            quantity = _SCALARS[key][1]
-        elif key in _GROUPS:
-            quantity = _GROUPS[key]
-        else:
-            parts = key.split(".")
-            if len(parts) == 3 and parts[0] == "templates":
-                quantity = _TEMPLATE_QUANTITY.get(parts[2])
+        quantity = key_quantity(key)
         if quantity is None or not isinstance(entry, Mapping):
             out[key] = entry
             continue

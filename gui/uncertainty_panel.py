@@ -62,6 +62,7 @@ from core.uncertainty import (
     Cluster,
     UncertaintyResult,
     baseline_candidates,
+    key_quantity,
     run_uncertainty,
     specs_of,
 )
@@ -110,9 +111,6 @@ INPUTS: Final[tuple[InputSpec, ...]] = (
 """The inputs the input column offers, in its order."""
 
 _BY_KEY: Final = {s.key: s for s in INPUTS}
-_TEMPLATE_QUANTITY: Final[dict[str, Quantity]] = {"ds": "length", "x": "length",
-                                                  "y": "length", "roll": "roll",
-                                                  "yaw": "angle"}
 
 PARAMETERS: Final = ("min", "mode", "max", "sd")
 """The parameter columns, each used by some distributions (core DISTRIBUTIONS)."""
@@ -150,9 +148,10 @@ def input_spec(case: Case, key: str) -> InputSpec | None:
     if key in _BY_KEY:
         return _BY_KEY[key]
     parts = key.split(".")
+    quantity = key_quantity(key)
     if len(parts) == 3 and parts[0] == "templates" and parts[1].isdigit() \
-            and parts[2] in _TEMPLATE_QUANTITY:
-        return InputSpec(key, f"Template {parts[1]} {parts[2]}", _TEMPLATE_QUANTITY[parts[2]])
+            and quantity is not None:
+        return InputSpec(key, f"Template {parts[1]} {parts[2]}", quantity)
     return None
 
 
