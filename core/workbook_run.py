@@ -19,11 +19,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any, Final
 
-import numpy as np
 from openpyxl.styles import Font
 from openpyxl.utils import get_column_letter
 
-from .saved_run import ROLL_DECIMALS, RecordError, run_from_dict
+from .saved_run import RecordError, run_from_dict, run_to_dict
 from .uncertainty import STATISTIC_ROWS, UncertaintyResult
 from .units import UnitSystem
 
@@ -95,14 +94,14 @@ def write_run_sheets(writer: Any, run: UncertaintyResult, summary_ws: Any,
                        "the draw, its cluster (as on the Monte Carlo sheet) and its roll "
                        "number")
     writer.header(solutions_ws, ["Draw", "Cluster", "Roll number (roll #)"], [10, 10, 22])
-    # Appended plain, without a style per cell: a 10,000-draw run has some
-    # 14,000 rows, and styling each cell would triple the save time. The roll
-    # numbers are kept to 1e-6 roll (saved_run.ROLL_DECIMALS), exact as written.
-    rolls = np.round(np.asarray(run.roll_numbers, dtype=float), ROLL_DECIMALS)
+    # Written plain, without a style per cell: a 10,000-draw run has some
+    # 14,000 rows, and styling each cell would triple the save time. The numbers
+    # are the .otm record's (roll numbers to 1e-6 roll), exact as written.
+    solutions = run_to_dict(run)["solutions"]
     cell = solutions_ws.cell
     for row, (draw, cluster_index, roll) in enumerate(zip(
-            run.solution_draws.tolist(), run.solution_clusters.tolist(), rolls.tolist(),
-            strict=True), start=header_row + 1):
+            solutions["draw"], solutions["cluster"], solutions["roll_number"], strict=True),
+            start=header_row + 1):
         cell(row=row, column=1, value=draw + 1)
         cell(row=row, column=2, value=cluster_index + 1)
         cell(row=row, column=3, value=roll)
@@ -184,8 +183,7 @@ def read_run_sheets(summary: Sequence[Sequence[Any]], solutions: Sequence[Sequen
         draws.append(_whole(cells[0], where.format("A")) - 1)
         cluster_numbers.append(_whole(cells[1], where.format("B")) - 1)
         rolls.append(_number(cells[2], where.format("C")))
-    data["solutions"] = {"draw": draws, "cluster": cluster_numbers,
-                         "roll_number": [float(r) for r in np.asarray(rolls, dtype=float)]}
+    data["solutions"] = {"draw": draws, "cluster": cluster_numbers, "roll_number": rolls}
     try:
         return run_from_dict(data, units)
     except RecordError as exc:
