@@ -19,6 +19,8 @@ from PySide6.QtCore import QRectF
 from PySide6.QtGui import QPainter, QPainterPath, QPen
 from PySide6.QtWidgets import QStyleOptionGraphicsItem, QWidget
 
+from .pgutil import span
+
 FloatArray = NDArray[np.float64]
 
 POINTS_PER_PIXEL = 2.0
@@ -69,15 +71,9 @@ class LineSet(pg.GraphicsObject):
         """New samples: ``x`` and one array per pen, all of one length."""
         self._x = np.asarray(x, dtype=float)
         self._ys = [np.asarray(y, dtype=float) for y in ys]
-        finite = [y[np.isfinite(y)] for y in self._ys]
-        finite = [y for y in finite if y.size]
-        xs = self._x[np.isfinite(self._x)]
-        if xs.size and finite:
-            lo = min(float(y.min()) for y in finite)
-            hi = max(float(y.max()) for y in finite)
-            self._span = QRectF(float(xs.min()), lo, float(xs.max() - xs.min()), hi - lo)
-        else:
-            self._span = QRectF()
+        xs, ys_span = span(self._x), span(*self._ys)
+        self._span = QRectF(xs[0], ys_span[0], xs[1] - xs[0], ys_span[1] - ys_span[0]) \
+            if xs is not None and ys_span is not None else QRectF()
         self._stride = 0
         self._rebuild()
 
