@@ -19,7 +19,7 @@ from PySide6.QtCore import QRectF
 from PySide6.QtGui import QPainter, QPainterPath, QPen
 from PySide6.QtWidgets import QStyleOptionGraphicsItem, QWidget
 
-from .pgutil import span
+from .pgutil import pixel_size, span
 
 FloatArray = NDArray[np.float64]
 
@@ -117,11 +117,8 @@ class LineSet(pg.GraphicsObject):
 
     def _place(self) -> None:
         """The bounds: the data with room for the pens, in data units."""
-        view = self._view()
-        dx = dy = 0.0
-        if view is not None:
-            px, py = view.viewPixelSize()
-            dx, dy = MARGIN_PX * px, MARGIN_PX * py
+        px, py = pixel_size(self)
+        dx, dy = MARGIN_PX * px, MARGIN_PX * py
         bounds = self._span.adjusted(-dx, -dy, dx, dy) if not self._span.isNull() else QRectF()
         if bounds != self._bounds:
             self.prepareGeometryChange()

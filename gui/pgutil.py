@@ -9,7 +9,8 @@ import numpy as np
 import pyqtgraph as pg
 from numpy.typing import ArrayLike
 from PySide6.QtCore import QRectF
-from PySide6.QtWidgets import QGraphicsItem
+from PySide6.QtGui import QPainter
+from PySide6.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 Span = tuple[float, float]
 
@@ -31,14 +32,59 @@ def span(*values: ArrayLike) -> Span | None:
     lo, hi = math.inf, -math.inf
     for v in values:
         a = np.asarray(v, dtype=float).ravel()
-        if a.size == 0 or np.isnan(a).all():
+        if a.size == 0:
             continue
-        a_lo, a_hi = float(np.nanmin(a)), float(np.nanmax(a))
+        # fmin/fmax skip NaN without nanmin's copy; NaN only if all are NaN.
+        a_lo, a_hi = float(np.fmin.reduce(a)), float(np.fmax.reduce(a))
         if math.isfinite(a_lo):
             lo = min(lo, a_lo)
         if math.isfinite(a_hi):
             hi = max(hi, a_hi)
     return (lo, hi) if lo <= hi else None
+
+
+def pixel_size(item: pg.GraphicsItem) -> Span:
+    """How much one device pixel is in ``item``'s x and y units ((0, 0) when
+    the item is not on screen).
+
+    pyqtgraph's ``pixelVectors`` gives the same for an unrotated view, at
+    several times the cost; the scene asks each item for its bounds on every
+    paint, and the bounds need this.
+    """
+    view = item.getViewWidget()
+    if view is None:
+        return 0.0, 0.0
+    t = item.deviceTransform(view.viewportTransform())
+    sx, sy = math.hypot(t.m11(), t.m12()), math.hypot(t.m21(), t.m22())
+    if sx == 0.0 or sy == 0.0:
+        return 0.0, 0.0
+    return 1.0 / sx, 1.0 / sy
+
+
+def _padded(x: ArrayLike, y: ArrayLike, item: pg.GraphicsItem, pad_px: float) -> QRectF:
+    """The finite extent of (x, y) with ``pad_px`` pixels of room all round."""
+    xs, ys = span(x), span(y)
+    if xs is None or ys is None:
+        return QRectF()
+    px, py = pixel_size(item)
+    dx, dy = pad_px * px, pad_px * py
+    return QRectF(xs[0] - dx, ys[0] - dy, xs[1] - xs[0] + 2 * dx, ys[1] - ys[0] + 2 * dy)
+
+
+class Curve(pg.PlotCurveItem):
+    """A PlotCurveItem whose bounds cost little to work out again.
+
+    For lines without a fill or a shadow (the bounds leave those out): the
+    finite extent of the data plus the pen's half width in pixels, as
+    pyqtgraph gives, without its per-axis NaN-aware passes and pixel vectors.
+    """
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
+        if self._boundingRect is None:
+            if self.xData is None or not len(self.xData):
+                return QRectF()
+            self._boundingRect = _padded(self.xData, self.yData, self, self.pixelPadding())
+        return self._boundingRect
 
 
 class RangeFrame:
@@ -62,6 +108,8 @@ class RangeFrame:
         # A curve with no pen draws nothing but has bounds (a PlotDataItem without
         # pen and symbol would have none).
         self.item = pg.PlotCurveItem(pen=pg.mkPen(None))
+        # Nothing to paint: the scene then neither paints it nor asks its bounds.
+        self.item.setFlag(QGraphicsItem.GraphicsItemFlag.ItemHasNoContents, True)
         box.addItem(self.item)
         self.x: Span | None = None
         self.y: Span | None = None
@@ -131,12 +179,18 @@ def cache_plot_furniture(plot: pg.PlotItem) -> None:
 
 
 class Markers(pg.ScatterPlotItem):
-    """A ScatterPlotItem that works its bounds out once per change.
+    """A ScatterPlotItem with the cheap paths an edit needs.
 
-    The scene asks every item for its bounds several times a paint, and a
-    scatter item works them out each time from its data and the pixel size;
-    pyqtgraph starts a new ``bounds`` list whenever either changes, so the
-    rectangle is kept for as long as that list is the same one.
+    * Bounds are worked out once per change, and cheaply: the scene asks
+      every item for them several times a paint, and pyqtgraph starts a new
+      ``bounds`` list whenever the data or the pixel size change, so the
+      rectangle is kept for as long as that list is the same one.
+    * ``setData(x, y)`` with as many points as before, none styled on its own,
+      moves the points: their symbols stay in the atlas, and pyqtgraph's pass
+      that rebuilds every point's record and looks its symbol up is skipped.
+    * On screen, the symbols are drawn from the atlas straight away: the
+      markers are few, so working out which are in view (pyqtgraph's pixel
+      vectors) costs more than handing Qt the few outside it to clip.
     """
 
     _rect = QRectF()
@@ -144,6 +198,63 @@ class Markers(pg.ScatterPlotItem):
 
     def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
         if self._rect_for is not self.bounds:
-            self._rect = super().boundingRect()
+            data = self.data
+            if not self.opts["pxMode"]:
+                self._rect = super().boundingRect()
+            else:  # symbols sized in pixels: the padding is all in pixels
+                self._rect = _padded(data["x"], data["y"], self, self.pixelPadding()) \
+                    if data.size else QRectF()
             self._rect_for = self.bounds
         return self._rect
+
+    def setData(self, *args: object, **kargs: object) -> None:  # noqa: N802 (pyqtgraph's name)
+        if len(args) == 2 and not kargs and self._move(args[0], args[1]):
+            return
+        super().setData(*args, **kargs)
+
+    def _move(self, x: object, y: object) -> bool:
+        """Put the same points at new places (False: not the same points)."""
+        xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        data = self.data
+        if xs.shape != ys.shape or xs.shape != data.shape or xs.ndim != 1 or not xs.size:
+            return False
+        if np.any(data["sourceRect"]["w"] == 0) or np.any(data["size"] != -1) \
+                or any(v is not None for v in data["pen"]) \
+                or any(v is not None for v in data["brush"]) \
+                or any(v is not None for v in data["symbol"]):
+            return False
+        data["item"][...] = None  # pyqtgraph's SpotItems hold old records
+        data["x"], data["y"] = xs, ys
+        self.prepareGeometryChange()
+        self.informViewBoundsChanged()
+        self.bounds = [None, None]
+        self.update()
+        self.sigPlotChanged.emit(self)
+        return True
+
+    def paint(self, p: QPainter, option: QStyleOptionGraphicsItem,
+              widget: QWidget | None = None) -> None:
+        data = self.data
+        atlas = self.fragmentAtlas
+        if self._exportOpts is not False or not (self.opts["pxMode"] and self.opts["useCache"]) \
+                or self.opts.get("compositionMode") is not None or not data.size \
+                or (widget is not None and widget.devicePixelRatioF() != atlas.devicePixelRatio()):
+            super().paint(p, option, widget)  # export, or the atlas must be drawn again
+            return
+        t = p.transform()
+        x = t.m11() * data["x"] + t.m21() * data["y"] + t.dx()
+        y = t.m12() * data["x"] + t.m22() * data["y"] + t.dy()
+        shown = data["visible"] & np.isfinite(x) & np.isfinite(y)
+        x, y = x[shown], y[shown]
+        rects = data["sourceRect"][shown]  # a packed copy, as drawargs needs
+        if not x.size:
+            return
+        p.resetTransform()
+        dpr = atlas.devicePixelRatio()
+        self._pixmapFragments.resize(x.size)
+        frags = self._pixmapFragments.ndarray()
+        frags[:, 0] = np.clip(x, -2.0**30, 2.0**30)  # Qt crashes on huge coordinates
+        frags[:, 1] = np.clip(y, -2.0**30, 2.0**30)
+        frags[:, 2:6] = np.frombuffer(rects, dtype=int).reshape((-1, 4))
+        frags[:, 6:10] = [1 / dpr, 1 / dpr, 0.0, 1.0]
+        p.drawPixmapFragments(*self._pixmapFragments.drawargs(), atlas.pixmap)

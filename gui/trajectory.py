@@ -29,7 +29,7 @@ from core.tables import SOLUTION_COLUMNS, columns
 from core.units import UnitSystem
 
 from .document import Document
-from .pgutil import Markers, RangeFrame, Span, cache_plot_furniture, set_data, settle, span
+from .pgutil import Curve, Markers, RangeFrame, Span, cache_plot_furniture, set_data, settle, span
 from .selection import Selection
 from .solutions_table import display_units
 
@@ -84,18 +84,18 @@ def circle(x: float, y: float, radius: float, points: int = 73) -> tuple[FloatAr
 
 
 def _curve(plot: pg.PlotWidget, x: list[float], y: list[float], **opts: object
-           ) -> Markers | pg.PlotCurveItem:
+           ) -> Markers | Curve:
     """An item on ``plot`` that its range frame, not its bounds, keeps in view:
     markers (``symbol`` given, with PlotDataItem's symbolSize, symbolPen and
-    symbolBrush) as :class:`Markers`, a line as a PlotCurveItem (both cost a
+    symbolBrush) as :class:`Markers`, a line as a :class:`Curve` (both cost a
     fraction of a PlotDataItem's setData and paint)."""
-    item: Markers | pg.PlotCurveItem
+    item: Markers | Curve
     if "symbol" in opts:
         item = Markers(x=x, y=y, symbol=opts["symbol"], size=opts.get("symbolSize", 7),
                        pen=pg.mkPen(opts.get("symbolPen")),
                        brush=pg.mkBrush(opts.get("symbolBrush")), name=opts.get("name"))
     else:
-        item = pg.PlotCurveItem(x, y, **opts)
+        item = Curve(x, y, **opts)
     plot.getPlotItem().addItem(item, ignoreBounds=True)
     return item
 
