@@ -8,8 +8,8 @@ from typing import Final
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import ArrayLike
-from PySide6.QtCore import QRectF
-from PySide6.QtGui import QPainter
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen, QStaticText
 from PySide6.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 Span = tuple[float, float]
@@ -258,3 +258,74 @@ class Markers(pg.ScatterPlotItem):
         frags[:, 2:6] = np.frombuffer(rects, dtype=int).reshape((-1, 4))
         frags[:, 6:10] = [1 / dpr, 1 / dpr, 0.0, 1.0]
         p.drawPixmapFragments(*self._pixmapFragments.drawargs(), atlas.pixmap)
+
+
+class PointLabels(pg.GraphicsObject):
+    """Short texts, each centred just above a data point, drawn by one item.
+
+    The template numbers of the top view: as one TextItem each, every edit
+    moved 17 items, and every paint asked each for its bounds and laid its
+    text out; here one item draws pre-laid-out texts at the points' pixels.
+    """
+
+    GAP_PX: Final = 4.0
+    """Room [px] between a point and the bottom of its text."""
+
+    def __init__(self, colour: tuple[int, int, int]) -> None:
+        super().__init__()
+        self._pen = QPen(QColor(*colour))
+        self._texts: list[str] = []
+        self._static: list[QStaticText] = []
+        self._x: np.ndarray = np.zeros(0)
+        self._y: np.ndarray = np.zeros(0)
+        self._rect: QRectF | None = None
+
+    def texts(self) -> list[str]:
+        """The texts shown, in the order given."""
+        return list(self._texts)
+
+    def positions(self) -> tuple[np.ndarray, np.ndarray]:
+        """Where the texts stand (x, y), in data units."""
+        return self._x, self._y
+
+    def set_labels(self, texts: list[str], x: ArrayLike, y: ArrayLike) -> None:
+        """Show ``texts[i]`` above (``x[i]``, ``y[i]``)."""
+        xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if texts == self._texts and np.array_equal(xs, self._x) and np.array_equal(ys, self._y):
+            return
+        if texts != self._texts:
+            self._static = [QStaticText(t) for t in texts]
+            for s in self._static:
+                s.setTextFormat(Qt.TextFormat.PlainText)
+            self._texts = list(texts)
+        self.prepareGeometryChange()
+        self._x, self._y, self._rect = xs, ys, None
+        self.update()
+
+    def viewTransformChanged(self) -> None:  # noqa: N802 (pyqtgraph's hook)
+        self.prepareGeometryChange()  # the texts' size in data units changed
+        self._rect = None
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
+        if self._rect is None:
+            metrics = QFontMetricsF(QFont())
+            wide = max((metrics.horizontalAdvance(t) for t in self._texts), default=0.0)
+            self._rect = _padded(self._x, self._y, self,
+                                 max(wide / 2, metrics.height() + self.GAP_PX) + 2)
+        return self._rect
+
+    def paint(self, p: QPainter, option: QStyleOptionGraphicsItem,
+              widget: QWidget | None = None) -> None:
+        if not self._texts:
+            return
+        t = p.transform()
+        x = t.m11() * self._x + t.m21() * self._y + t.dx()
+        y = t.m12() * self._x + t.m22() * self._y + t.dy()
+        p.resetTransform()
+        p.setPen(self._pen)
+        p.setFont(QFont())
+        for text, px, py in zip(self._static, x.tolist(), y.tolist(), strict=True):
+            if math.isfinite(px) and math.isfinite(py):
+                size = text.size()
+                p.drawStaticText(QPointF(px - size.width() / 2,
+                                         py - size.height() - self.GAP_PX), text)

@@ -29,7 +29,17 @@ from core.tables import SOLUTION_COLUMNS, columns
 from core.units import UnitSystem
 
 from .document import Document
-from .pgutil import Curve, Markers, RangeFrame, Span, cache_plot_furniture, set_data, settle, span
+from .pgutil import (
+    Curve,
+    Markers,
+    PointLabels,
+    RangeFrame,
+    Span,
+    cache_plot_furniture,
+    set_data,
+    settle,
+    span,
+)
 from .selection import Selection
 from .solutions_table import display_units
 
@@ -187,7 +197,8 @@ class TrajectoryPanel(QWidget):
         self.templates_item = _curve(top, [], [], pen=None, symbol="o", symbolSize=4,
                                        symbolPen=None, symbolBrush=(40, 40, 40),
                                        name="templates")
-        self.template_labels: list[pg.TextItem] = []
+        self.template_labels = PointLabels((90, 90, 90))
+        top.addItem(self.template_labels, ignoreBounds=True)
         self.outline_items = {
             "trip": _curve(top, [], [], pen=_pen(GREY, 1.0), connect="finite",
                              name="vehicle at trip"),
@@ -365,18 +376,7 @@ class TrajectoryPanel(QWidget):
 
     def _set_template_labels(self, points: list[int], xs: FloatArray,
                              ys: FloatArray) -> None:
-        while len(self.template_labels) < len(points):
-            label = pg.TextItem("", color=(90, 90, 90), anchor=(0.5, 1.0))
-            self.top.addItem(label, ignoreBounds=True)
-            self.template_labels.append(label)
-        for i, label in enumerate(self.template_labels):
-            if i < len(points):
-                if label.toPlainText() != str(points[i]):
-                    label.setText(str(points[i]))
-                label.setPos(float(xs[i]), float(ys[i]))
-                label.show()
-            else:
-                label.hide()
+        self.template_labels.set_labels([str(p) for p in points], xs, ys)
 
     def _draw_ejection(self) -> None:
         e, k = self.ejection, self._per_metre

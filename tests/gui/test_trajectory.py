@@ -78,8 +78,10 @@ def test_scene_path_templates_and_point_of_rest(panel, document):
     np.testing.assert_allclose(full_y[picked], py)
     tx, _ = data(panel.templates_item)
     assert tx == pytest.approx([ft(r.x) for r in result.templates])
-    shown = [label.toPlainText() for label in panel.template_labels if label.isVisible()]
-    assert shown == [str(r.point) for r in result.templates]
+    assert panel.template_labels.texts() == [str(r.point) for r in result.templates]
+    lx, ly = panel.template_labels.positions()
+    assert lx == pytest.approx([ft(r.x) for r in result.templates])
+    assert ly == pytest.approx([ft(r.y) for r in result.templates])
     cx, cy = data(panel.tolerance_item)
     radius = np.hypot(cx - ft(rest.x), cy - ft(rest.y))
     assert radius == pytest.approx(np.full(len(cx), 2.0))  # the paper case's 2 ft
