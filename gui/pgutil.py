@@ -79,6 +79,8 @@ class Curve(pg.PlotCurveItem):
     pyqtgraph gives, without its per-axis NaN-aware passes and pixel vectors.
     """
 
+    _boundingRect: QRectF | None  # noqa: N815 (pyqtgraph's cache; None after a change)
+
     def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
         if self._boundingRect is None:
             if self.xData is None or not len(self.xData):
@@ -257,7 +259,8 @@ class Markers(pg.ScatterPlotItem):
         frags[:, 1] = np.clip(y, -2.0**30, 2.0**30)
         frags[:, 2:6] = np.frombuffer(rects, dtype=int).reshape((-1, 4))
         frags[:, 6:10] = [1 / dpr, 1 / dpr, 0.0, 1.0]
-        p.drawPixmapFragments(*self._pixmapFragments.drawargs(), atlas.pixmap)
+        # (pointer, count, pixmap): the overload pyqtgraph uses, missing from the stubs
+        p.drawPixmapFragments(*self._pixmapFragments.drawargs(), atlas.pixmap)  # type: ignore[call-arg]
 
 
 class PointLabels(pg.GraphicsObject):
