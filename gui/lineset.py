@@ -3,9 +3,12 @@
 A plot of the point-of-rest curves draws four lines of ~6,000 samples each.
 As pyqtgraph items (one PlotDataItem per line) every edit costs four rounds
 of pyqtgraph's data handling, downsampling and per-item bookkeeping in the
-scene; drawn by one item, each line is one thinned QPainterPath: about two
-samples per pixel of the visible range (:func:`thinned` keeps every gap
-exact), rebuilt when the data, the range or the view's size change.
+scene; drawn by one item, each line is one thinned QPainterPath: about one
+sample per pixel of the visible range plus the samples where the curves'
+slopes break (the templates) and either side of every gap (see
+:func:`thinned`), rebuilt when the data, the range or the view's size change.
+For the paper case's curves the thinned line stays within a pixel of the
+full one.
 """
 
 from __future__ import annotations
@@ -23,23 +26,28 @@ from .pgutil import pixel_size, span
 
 FloatArray = NDArray[np.float64]
 
-POINTS_PER_PIXEL = 2.0
-"""Samples drawn per pixel of the visible range (more looks the same, paints slower)."""
+POINTS_PER_PIXEL = 1.0
+"""Samples drawn per pixel of the visible range, besides the kept ones (more
+looks the same and paints slower)."""
 
 MARGIN_PX = 3.0
 """Room [px] around the data for the pens' width, in the item's bounds."""
 
 
-def thinned(stride: int, *curves: ArrayLike) -> NDArray[np.intp]:
+def thinned(stride: int, *curves: ArrayLike, always: ArrayLike = ()) -> NDArray[np.intp]:
     """Indices of every ``stride``-th sample of curves sampled together, plus
-    what keeps each curve's gaps exact: the samples on both sides of each
-    edge between numbers and NaN (a line drawn with ``connect="finite"``
-    then breaks where the full curve breaks), and the last sample."""
+    the samples ``always`` (where the curves have corners, so that the thinned
+    line keeps them), the last sample, and what keeps each curve's gaps
+    exact: the samples on both sides of each edge between numbers and NaN (a
+    line drawn with ``connect="finite"`` then breaks where the full curve
+    breaks)."""
     first = np.asarray(curves[0])
     keep = np.zeros(first.size, dtype=bool)
     keep[::max(1, stride)] = True
     if first.size:
         keep[-1] = True
+        corners = np.asarray(always, dtype=np.intp)
+        keep[corners[(corners >= 0) & (corners < first.size)]] = True
     for curve in curves:
         gap = np.isnan(np.asarray(curve, dtype=float))
         edges = np.flatnonzero(gap[1:] != gap[:-1])
@@ -51,8 +59,9 @@ def thinned(stride: int, *curves: ArrayLike) -> NDArray[np.intp]:
 class LineSet(pg.GraphicsObject):
     """Lines over one x (one pen each), drawn as one item; NaN breaks a line.
 
-    ``set_data(x, ys)`` gives the full-resolution samples; ``data(i)`` gives
-    line ``i``'s back; ``drawn(i)`` the thinned samples its path draws.
+    ``set_data(x, ys, corners)`` gives the full-resolution samples and the
+    indices of samples every thinned line keeps; ``data(i)`` gives line
+    ``i``'s back; ``drawn(i)`` the thinned samples its path draws.
     """
 
     def __init__(self, pens: Sequence[QPen]) -> None:
@@ -61,15 +70,18 @@ class LineSet(pg.GraphicsObject):
         self._x: FloatArray = np.zeros(0)
         self._ys: list[FloatArray] = [np.zeros(0) for _ in self._pens]
         self._keep: NDArray[np.intp] = np.zeros(0, dtype=np.intp)
+        self._corners: NDArray[np.intp] = np.zeros(0, dtype=np.intp)
         self._paths: list[QPainterPath] = [QPainterPath() for _ in self._pens]
         self._span = QRectF()  # the finite data's extent, in data coordinates
         self._bounds = QRectF()
         self._stride = 0
 
     # Data --------------------------------------------------------------------
-    def set_data(self, x: ArrayLike, ys: Sequence[ArrayLike]) -> None:
-        """New samples: ``x`` and one array per pen, all of one length."""
+    def set_data(self, x: ArrayLike, ys: Sequence[ArrayLike], corners: ArrayLike = ()) -> None:
+        """New samples: ``x`` and one array per pen, all of one length; the
+        samples at ``corners`` (indices) are drawn at every zoom."""
         self._x = np.asarray(x, dtype=float)
+        self._corners = np.asarray(corners, dtype=np.intp)
         self._ys = [np.asarray(y, dtype=float) for y in ys]
         xs, ys_span = span(self._x), span(*self._ys)
         self._span = QRectF(xs[0], ys_span[0], xs[1] - xs[0], ys_span[1] - ys_span[0]) \
@@ -107,8 +119,8 @@ class LineSet(pg.GraphicsObject):
             self._place()
             return
         self._stride = stride
-        keep = self._keep = thinned(stride, *self._ys) if self._x.size else \
-            np.zeros(0, dtype=np.intp)
+        keep = self._keep = thinned(stride, *self._ys, always=self._corners) \
+            if self._x.size else np.zeros(0, dtype=np.intp)
         x = self._x[keep]
         self._paths = [pg.arrayToQPath(x, y[keep], connect="finite") if keep.size
                        else QPainterPath() for y in self._ys]

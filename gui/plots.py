@@ -638,12 +638,15 @@ class PlotsPanel(QWidget):
                     trace.quantity)
                 values[trace.key] = y
                 self._hover[name].append((trace.label, trace.quantity, y))
+        rows = result.templates
+        # The curves' slopes break at the templates: the samples either side of each.
+        at = np.searchsorted(self._times, [r.t for r in rows])
+        corners = np.concatenate([at - 1, at])
         for key, traces in self._line_traces.items():
             ys = [values[t.key] for t in traces]
-            self.lines[key].set_data(x, ys)
+            self.lines[key].set_data(x, ys, corners)
             drawn[key].extend(ys)
 
-        rows = result.templates
         tx = np.array([abs(r.roll_number) for r in rows], dtype=float)
         rate = system.factor("rate")
         angle = system.factor("angle")

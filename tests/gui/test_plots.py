@@ -291,9 +291,36 @@ def test_thinned_keeps_every_gap_exactly():
     drawn = y[keep]
     # A break wherever the full curve breaks, and nowhere else.
     assert (np.isnan(drawn[:-1]) != np.isnan(drawn[1:])).sum() == 4
+    assert {3, 4, 61} <= set(thinned(7, y, always=[3, 4, 61, 500]).tolist())
 
 
-def test_lines_draw_about_two_samples_a_pixel_and_more_when_zoomed(qtbot, panel, document):
+def test_thinned_lines_stay_within_a_pixel_and_keep_the_template_corners(qtbot, panel,
+                                                                         document):
+    """Drawn through about one sample a pixel, each line still passes within
+    a pixel of every full-resolution sample: the corners at the templates
+    (where the yaw rate, say, is piecewise linear) are kept."""
+    result = document.result
+    for name, lines in (("longitudinal", panel.lines["longitudinal"]),
+                        ("yaw", panel.lines["yaw_rate"])):
+        box = lines.getViewBox()
+        (x0, x1), (y0, y1) = box.viewRange()
+        px_x, px_y = (x1 - x0) / box.width(), (y1 - y0) / box.height()
+        for index in range(len(lines._pens)):
+            full_x, full_y = lines.data(index)
+            x, y = lines.drawn(index)
+            ok = np.isfinite(full_y)
+            between = np.interp(full_x[ok], x[np.isfinite(y)], y[np.isfinite(y)])
+            assert np.max(np.abs(between - full_y[ok])) < 1.5 * px_y, (name, index)
+            assert len(x) < 2 * box.width() + 4 * len(result.templates)
+        assert px_x > 0
+    t = np.asarray(result.curves.t)
+    x, _ = panel.lines["yaw_rate"].drawn(0)
+    kept = set(np.searchsorted(np.abs(result.curves.roll_number), x).tolist())
+    for row in result.templates[1:-1]:
+        assert int(np.searchsorted(t, row.t)) in kept
+
+
+def test_lines_draw_about_a_sample_a_pixel_and_more_when_zoomed(qtbot, panel, document):
     lines = panel.lines["longitudinal"]
     full_x, full_y = panel.line_data("longitudinal", "por_min_x")
     x, y = lines.drawn(2)  # the μ_min POR curve
