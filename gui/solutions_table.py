@@ -39,6 +39,13 @@ FADED = QColor(150, 150, 150)
 STALE_TIP = ("The case has problems: these are the solutions of the last case that "
              "solved, not of the case as edited.")
 
+_DISPLAY = int(Qt.ItemDataRole.DisplayRole)
+_ALIGNMENT = int(Qt.ItemDataRole.TextAlignmentRole)
+_FOREGROUND = int(Qt.ItemDataRole.ForegroundRole)
+_TOOLTIP = int(Qt.ItemDataRole.ToolTipRole)
+_RIGHT = int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+_FADED_BRUSH = QBrush(FADED)
+
 
 def display_units(document: Document) -> UnitSystem:
     """The unit system the case is shown in (US while its ``units`` is invalid)."""
@@ -136,19 +143,22 @@ class SolutionsModel(QAbstractTableModel):
         return Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
 
     def data(self, index: ModelIndex, role: int = Qt.ItemDataRole.DisplayRole) -> object:
+        # A repaint asks every cell for several roles: plain int comparisons,
+        # answers made once (Qt's enums cost microseconds to compare and combine).
         if not index.isValid():
             return None
-        row, col = index.row(), index.column()
-        if role == Qt.ItemDataRole.DisplayRole:
-            return self._texts[row][col]
-        if role == Qt.ItemDataRole.TextAlignmentRole:
-            return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-        if role == Qt.ItemDataRole.ForegroundRole and self._stale:
-            return QBrush(FADED)
-        if role == Qt.ItemDataRole.ToolTipRole:
+        role = int(role)
+        if role == _DISPLAY:
+            return self._texts[index.row()][index.column()]
+        if role == _ALIGNMENT:
+            return _RIGHT
+        if role == _FOREGROUND:
+            return _FADED_BRUSH if self._stale else None
+        if role == _TOOLTIP:
             if self._stale:
                 return STALE_TIP
-            return "solution number" if col == 0 else SOLUTION_COLUMNS[col - 1].name
+            column = index.column()
+            return "solution number" if column == 0 else SOLUTION_COLUMNS[column - 1].name
         return None
 
     def headerData(self, section: int, orientation: Qt.Orientation,  # noqa: N802
