@@ -259,6 +259,8 @@ class ParametersPanel(QWidget):
         self.fields: dict[str, QWidget] = {}
         self._tips: dict[str, str] = {}
         self._source: QWidget | None = None
+        self._shown: tuple[object, ...] | None = None  # the case's fields last shown
+        self._messages: dict[str, list[str]] | None = None  # the problems last shown
         self._seat_form = "offsets"
         self._build()
         self.setStyleSheet(INVALID_STYLE)
@@ -492,6 +494,10 @@ class ParametersPanel(QWidget):
 
     # Refresh from the document -----------------------------------------------
     def _on_case_changed(self, case: Case) -> None:
+        shown = _panel_fields(case)
+        if shown == self._shown:
+            return  # a template edit: nothing this panel shows changed
+        self._shown = shown
         try:
             system = unit_system(case.units)
         except ValueError:
@@ -518,11 +524,11 @@ class ParametersPanel(QWidget):
                 widget.setCursorPosition(0)  # a long title shows its beginning
 
     def _on_result_changed(self, result: Result | None) -> None:
-        if result is None:
-            self.kappa_label.setText("κ = —")
-            return
-        self.kappa_label.setText(f"κ = {result.vehicle.roll_rate_scale_eq10:.5f}")
-        self.kappa_label.setEnabled(not self.document.stale)
+        text = "κ = —" if result is None else f"κ = {result.vehicle.roll_rate_scale_eq10:.5f}"
+        if self.kappa_label.text() != text:  # a new text lays the form out again
+            self.kappa_label.setText(text)
+        if result is not None:
+            self.kappa_label.setEnabled(not self.document.stale)
 
     def _on_problems_changed(self, problems: list[Problem]) -> None:
         self.kappa_label.setEnabled(not problems)  # greyed: κ of the last good result
@@ -530,6 +536,9 @@ class ParametersPanel(QWidget):
         for problem in problems:
             for path in _paths_of(problem.where):
                 messages.setdefault(path, []).append(problem.message)
+        if messages == self._messages:
+            return
+        self._messages = messages
         for path, widget in self.fields.items():
             found = messages.get(path)
             invalid = bool(found)
@@ -544,6 +553,12 @@ class ParametersPanel(QWidget):
     def invalid_fields(self) -> list[str]:
         """The paths of the fields now marked invalid."""
         return [path for path, widget in self.fields.items() if widget.property("invalid")]
+
+
+def _panel_fields(case: Case) -> tuple[object, ...]:
+    """What of ``case`` the panel shows: all but its templates and its kept run."""
+    return (case.title, case.units, case.path_input, case.vehicle, case.occupant, case.slide,
+            case.rest)
 
 
 _SPECS: dict[str, NumberSpec] = {spec.path: spec for spec in NUMBERS}
