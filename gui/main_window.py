@@ -26,7 +26,6 @@ from PySide6.QtWidgets import (
     QDialogButtonBox,
     QDockWidget,
     QFileDialog,
-    QLabel,
     QMainWindow,
     QMenu,
     QMessageBox,
@@ -49,6 +48,7 @@ from .parameters import ParametersPanel
 from .plots import PlotsPanel
 from .selection import Selection
 from .solutions_table import SolutionsTable
+from .steady import SteadyLabel
 from .template_editor import TemplateEditor
 from .trajectory import TrajectoryPanel
 from .uncertainty_panel import UncertaintyPanel
@@ -107,7 +107,7 @@ class MainWindow(QMainWindow):
         self.splitDockWidget(self.solutions_dock, self.trajectory_dock,
                              Qt.Orientation.Horizontal)
 
-        self.status = QLabel()
+        self.status = SteadyLabel()
         self.statusBar().addWidget(self.status, 1)
         self._build_menus()
 

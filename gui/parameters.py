@@ -44,6 +44,7 @@ from core.edit import get_field, set_field
 from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
+from .steady import SteadyLabel
 
 SEAT_FORMS = ("offsets", "polar")
 """How the seat is shown: lateral/height offsets from the CG, or ρ and φ."""
@@ -360,7 +361,7 @@ class ParametersPanel(QWidget):
                          "scaled)")
         self._tips["vehicle.scale_roll_rate"] = kappa.toolTip()
         self.fields["vehicle.scale_roll_rate"] = kappa
-        self.kappa_label = QLabel("κ = —")
+        self.kappa_label = SteadyLabel("κ = —", samples=["κ = 0.00000"])
         self.kappa_label.setToolTip("κ of Eq 10 from the last solve")
         row = QHBoxLayout()
         row.setContentsMargins(0, 0, 0, 0)

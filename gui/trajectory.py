@@ -42,6 +42,7 @@ from .pgutil import (
 )
 from .selection import Selection
 from .solutions_table import display_units
+from .steady import SteadyLabel
 
 FloatArray = NDArray[np.float64]
 
@@ -247,8 +248,7 @@ class TrajectoryPanel(QWidget):
             name = QLabel(NUMBER_LABELS[column.key])
             name.setStyleSheet("color: #555;")
             name.setToolTip(f"{column.symbol}: {column.name}")
-            value = QLabel("—")
-            value.setMinimumWidth(value.fontMetrics().horizontalAdvance("−000.0 km/h"))
+            value = SteadyLabel("—", samples=["−000.0 km/h"])
             value.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
             value.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
             value.setToolTip(f"{column.symbol}: {column.name}")
