@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QLabel, QWidget
 
 
@@ -22,19 +23,27 @@ class SteadyLabel(QLabel):
     def __init__(self, text: str = "", samples: Iterable[str] = (),
                  parent: QWidget | None = None) -> None:
         super().__init__(parent)
-        width = height = 0
-        for sample in (*samples, text):
-            super().setText(sample)
+        self.setTextFormat(Qt.TextFormat.PlainText)
+        self._room = 0  # the label's width beyond its text's (margins, indent)
+        self._fit((*samples, text))
+        super().setText(text)
+
+    def _fit(self, texts: Iterable[str]) -> None:
+        """Grow to fit each of ``texts`` (QLabel's size hint: exact, but slow)."""
+        width, height = self.minimumWidth(), self.minimumHeight()
+        metrics = self.fontMetrics()
+        for text in texts:
+            super().setText(text)
             hint = self.sizeHint()
             width, height = max(width, hint.width()), max(height, hint.height())
-        super().setText(text)
+            self._room = max(self._room, hint.width() - metrics.horizontalAdvance(text))
         self.setFixedSize(width, height)
 
     def setText(self, text: str) -> None:  # noqa: N802 (Qt's name)
         """Show ``text``; the label grows if it does not fit."""
         if text == self.text():
             return
+        if self.fontMetrics().horizontalAdvance(text) + self._room > self.width() \
+                or "\n" in text:
+            self._fit((text,))
         super().setText(text)
-        hint = self.sizeHint()
-        if hint.width() > self.width() or hint.height() > self.height():
-            self.setFixedSize(max(hint.width(), self.width()), max(hint.height(), self.height()))
