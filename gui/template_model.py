@@ -102,6 +102,7 @@ _PAINT_ROLES = frozenset(int(r) for r in (
     Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.TextAlignmentRole,
     Qt.ItemDataRole.BackgroundRole, Qt.ItemDataRole.ForegroundRole, Qt.ItemDataRole.FontRole))
 _DISPLAY = int(Qt.ItemDataRole.DisplayRole)
+_ALIGNMENT = int(Qt.ItemDataRole.TextAlignmentRole)
 _OTHER_ROLES = frozenset(int(r) for r in (Qt.ItemDataRole.EditRole, Qt.ItemDataRole.ToolTipRole))
 
 
@@ -124,6 +125,13 @@ class TemplateTableModel(QAbstractTableModel):
         self._grid: dict[int, list[list[Any]]] | None = None
         self._shown: dict[int, list[list[Any]]] | None = None
         """The grid the views were last told about (None: unknown, all changed)."""
+        self._typed_texts: dict[tuple[object, ...], dict[str, str]] = {}
+        """Each row's typed cells' texts, by (row, template, units, entry form, drafts)."""
+        self._sums: tuple[object, tuple[object, ...], dict[int, list[Any]]] | None = None
+        """The Σ row's cells: (the result, what else they depend on, the cells)."""
+        self._sums_of: object = None
+        self._table1_sums: dict[str, float] = {}
+        """Table 1's sums of the result ``_sums_of``."""
         self._collect_problems()
         self._shown = self._grid = self._build_grid()  # a new view reads them all
         document.case_changed.connect(self._on_case_changed)
@@ -251,8 +259,28 @@ class TemplateTableModel(QAbstractTableModel):
             Qt.ItemDataRole.BackgroundRole, Qt.ItemDataRole.ForegroundRole,
             Qt.ItemDataRole.FontRole))
         system = self._system
+        row_drafts: dict[int, dict[str, str]] = {}
+        for (r, k), text in drafts.items():
+            row_drafts.setdefault(r, {})[k] = text
+        typed_cache = self._typed_texts
+        self._typed_texts = {}
         for row in range(count):
             template = self._case.templates[row]
+            # An edit changes one template: the others' typed texts are reused.
+            here = row_drafts.get(row, {})
+            typed_key = (row, template, system.name, self._case.path_input,
+                         tuple(sorted(here.items())))
+            typed_texts = typed_cache.get(typed_key)
+            if typed_texts is None:
+                typed_texts = {}
+                for col in columns:
+                    if col.key in inputs:
+                        draft = here.get(col.key)
+                        value = getattr(template, col.key)
+                        typed_texts[col.key] = draft if draft is not None else "" \
+                            if value is None or not math.isfinite(value) else \
+                            format_number(system.from_si(value, col.quantity), col.decimals)
+            self._typed_texts[typed_key] = typed_texts
             texts, backs, fores, fonts = [], [], [], []
             for col in columns:
                 key = col.key
@@ -261,13 +289,7 @@ class TemplateTableModel(QAbstractTableModel):
                 if key == "point":
                     text = str(row)
                 elif typed:
-                    draft = drafts.get((row, key))
-                    if draft is not None:
-                        text = draft
-                    else:
-                        value = getattr(template, key)
-                        text = "" if value is None or not math.isfinite(value) else \
-                            format_number(system.from_si(value, col.quantity), col.decimals)
+                    text = typed_texts[key]
                 else:
                     text = "—" if derived is None else \
                         format_number(col.value(derived[row], system), col.decimals)
@@ -280,16 +302,23 @@ class TemplateTableModel(QAbstractTableModel):
             back.append(backs)
             fore.append(fores)
             font.append(fonts)
-        for role in _PAINT_ROLES:
-            if role != int(Qt.ItemDataRole.DisplayRole) and role != int(
-                    Qt.ItemDataRole.TextAlignmentRole):
-                grid[role].append([self._data(self.index(count, c), role)
-                                   for c in range(len(columns))])
-        display.append([self._data(self.index(count, c), Qt.ItemDataRole.DisplayRole)
-                        for c in range(len(columns))])
+        for role, cells in self._sum_row_cells(count).items():
+            grid[role].append(cells)
         align.extend([[Qt.AlignmentFlag.AlignCenter if c.key == "point" else right
                        for c in columns]] * (count + 1))
         return grid
+
+    def _sum_row_cells(self, count: int) -> dict[int, list[Any]]:
+        """The Σ row's cells in the roles a repaint asks for (kept while the
+        result, the units, the columns and the staleness stay the same)."""
+        result = self.document.result
+        key = (self._system.name, self._columns, self.document.stale,
+               result is not None and result.case is self._case)
+        if self._sums is None or self._sums[0] is not result or self._sums[1] != key:
+            indexes = [self.index(count, c) for c in range(len(self._columns))]
+            self._sums = (result, key, {role: [self._data(index, role) for index in indexes]
+                                        for role in _PAINT_ROLES if role != _ALIGNMENT})
+        return self._sums[2]
 
     def _data(self, index: AnyIndex, role: int) -> Any:
         row, column = index.row(), index.column()
@@ -397,7 +426,9 @@ class TemplateTableModel(QAbstractTableModel):
         result = self.document.result
         if result is None:
             return math.nan if key in ("dt", "ds") else None
-        return table1_sums(result.vehicle).get(key)
+        if self._sums_of is not result:
+            self._sums_of, self._table1_sums = result, table1_sums(result.vehicle)
+        return self._table1_sums.get(key)
 
     def _faded(self, row: int, col: Column) -> bool:
         """A derived number from a result older than the case."""
