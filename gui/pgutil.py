@@ -192,7 +192,8 @@ class Markers(pg.ScatterPlotItem):
       that rebuilds every point's record and looks its symbol up is skipped.
     * On screen, the symbols are drawn from the atlas straight away: the
       markers are few, so working out which are in view (pyqtgraph's pixel
-      vectors) costs more than handing Qt the few outside it to clip.
+      vectors) costs more than handing Qt the few outside it to clip. Where
+      they go on the device is kept until the points or the view change.
     """
 
     _rect = QRectF()
@@ -230,37 +231,56 @@ class Markers(pg.ScatterPlotItem):
         self.prepareGeometryChange()
         self.informViewBoundsChanged()
         self.bounds = [None, None]
-        self.update()
+        self.invalidate()
         self.sigPlotChanged.emit(self)
         return True
 
+    def invalidate(self) -> None:
+        # pyqtgraph calls this whenever the points or their symbols change.
+        self._fragments_for = None
+        super().invalidate()
+
+    _fragments_for: tuple[float, ...] | None = None
+    _fragments_args: tuple[object, int] = (None, 0)
+
     def paint(self, p: QPainter, option: QStyleOptionGraphicsItem,
               widget: QWidget | None = None) -> None:
-        data = self.data
         atlas = self.fragmentAtlas
+        dpr = atlas.devicePixelRatio()
         if self._exportOpts is not False or not (self.opts["pxMode"] and self.opts["useCache"]) \
-                or self.opts.get("compositionMode") is not None or not data.size \
-                or (widget is not None and widget.devicePixelRatioF() != atlas.devicePixelRatio()):
+                or self.opts.get("compositionMode") is not None or not self.data.size \
+                or (widget is not None and widget.devicePixelRatioF() != dpr):
             super().paint(p, option, widget)  # export, or the atlas must be drawn again
             return
         t = p.transform()
-        x = t.m11() * data["x"] + t.m21() * data["y"] + t.dx()
-        y = t.m12() * data["x"] + t.m22() * data["y"] + t.dy()
-        shown = data["visible"] & np.isfinite(x) & np.isfinite(y)
-        x, y = x[shown], y[shown]
-        rects = data["sourceRect"][shown]  # a packed copy, as drawargs needs
-        if not x.size:
-            return
-        p.resetTransform()
-        dpr = atlas.devicePixelRatio()
-        self._pixmapFragments.resize(x.size)
-        frags = self._pixmapFragments.ndarray()
-        frags[:, 0] = np.clip(x, -2.0**30, 2.0**30)  # Qt crashes on huge coordinates
-        frags[:, 1] = np.clip(y, -2.0**30, 2.0**30)
-        frags[:, 2:6] = np.frombuffer(rects, dtype=int).reshape((-1, 4))
-        frags[:, 6:10] = [1 / dpr, 1 / dpr, 0.0, 1.0]
-        # (pointer, count, pixmap): the overload pyqtgraph uses, missing from the stubs
-        p.drawPixmapFragments(*self._pixmapFragments.drawargs(), atlas.pixmap)  # type: ignore[call-arg]
+        key = (t.m11(), t.m12(), t.m21(), t.m22(), t.dx(), t.dy(), dpr)
+        if key != self._fragments_for:  # new points, or the view moved
+            self._fragments_args = self._fragments(key)
+            self._fragments_for = key
+        if self._fragments_args[1]:
+            p.resetTransform()
+            # (pointer, count, pixmap): the overload pyqtgraph uses, missing from the stubs
+            p.drawPixmapFragments(*self._fragments_args, atlas.pixmap)  # type: ignore[arg-type]
+
+    def _fragments(self, key: tuple[float, ...]) -> tuple[object, int]:
+        """Where each shown point's symbol goes on the device, and which part of
+        the atlas it is, as ``drawPixmapFragments`` takes them."""
+        m11, m12, m21, m22, dx, dy, dpr = key
+        data = self.data
+        x = m11 * data["x"] + m21 * data["y"] + dx
+        y = m12 * data["x"] + m22 * data["y"] + dy
+        shown = data["visible"] & np.isfinite(x) & np.isfinite(y) \
+            & (np.abs(x) < 2.0**30) & (np.abs(y) < 2.0**30)  # Qt crashes on huge coordinates
+        count = int(np.count_nonzero(shown))
+        self._pixmapFragments.resize(count)
+        if count:
+            frags = self._pixmapFragments.ndarray()
+            frags[:, 0] = x[shown]
+            frags[:, 1] = y[shown]
+            rects = data["sourceRect"][shown]  # a packed copy of the records
+            frags[:, 2:6] = np.frombuffer(rects, dtype=int).reshape((-1, 4))
+            frags[:, 6:10] = [1 / dpr, 1 / dpr, 0.0, 1.0]
+        return self._pixmapFragments.drawargs()[0], count
 
 
 class PointLabels(pg.GraphicsObject):
