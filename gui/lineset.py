@@ -13,6 +13,7 @@ full one.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 
 import numpy as np
@@ -54,6 +55,22 @@ def thinned(stride: int, *curves: ArrayLike, always: ArrayLike = ()) -> NDArray[
         keep[edges] = True
         keep[edges + 1] = True
     return np.flatnonzero(keep)
+
+
+def finite_path(x: FloatArray, y: FloatArray) -> QPainterPath:
+    """The line through (x, y), broken wherever y is NaN: one subpath per run
+    of numbers (what pyqtgraph's ``connect="finite"`` draws, built from a
+    polygon per run rather than pyqtgraph's byte stream, in two thirds of
+    the time)."""
+    path = QPainterPath()
+    if y.size < 2:
+        return path
+    ok = np.isfinite(y) & np.isfinite(x)
+    edges = (np.flatnonzero(ok[1:] != ok[:-1]) + 1).tolist()
+    for lo, hi in itertools.pairwise([0, *edges, y.size]):
+        if ok[lo] and hi - lo > 1:
+            path.addPath(pg.arrayToQPath(x[lo:hi], y[lo:hi], connect="all", finiteCheck=False))
+    return path
 
 
 class LineSet(pg.GraphicsObject):
@@ -122,8 +139,7 @@ class LineSet(pg.GraphicsObject):
         keep = self._keep = thinned(stride, *self._ys, always=self._corners) \
             if self._x.size else np.zeros(0, dtype=np.intp)
         x = self._x[keep]
-        self._paths = [pg.arrayToQPath(x, y[keep], connect="finite") if keep.size
-                       else QPainterPath() for y in self._ys]
+        self._paths = [finite_path(x, y[keep]) for y in self._ys]
         self._place()
         self.update()
 

@@ -335,3 +335,21 @@ def test_lines_draw_about_a_sample_a_pixel_and_more_when_zoomed(qtbot, panel, do
     zx, _ = lines.drawn(2)
     inside = ((zx >= 1.8) & (zx <= 2.1)).sum()
     assert inside > ((x >= 1.8) & (x <= 2.1)).sum()
+
+
+def test_finite_path_breaks_at_every_gap_like_pyqtgraphs_finite_lines():
+    import pyqtgraph as pg
+
+    from gui.lineset import finite_path
+
+    x = np.linspace(0.0, 1.0, 40)
+    y = np.sin(6 * x)
+    y[[0, 10, 11, 12, 25, 39]] = np.nan  # a gap at each end, a long one, a single one
+    ours, theirs = finite_path(x, y), pg.arrayToQPath(x, y, connect="finite")
+    drawn = [(ours.elementAt(i).x, ours.elementAt(i).y, ours.elementAt(i).isMoveTo())
+             for i in range(ours.elementCount())]
+    finite = np.isfinite(y)
+    np.testing.assert_allclose([p[:2] for p in drawn], np.column_stack([x, y])[finite])
+    assert [i for i, p in enumerate(drawn) if p[2]] == [0, 9, 21]  # a new stroke after each gap
+    assert ours.boundingRect() == theirs.boundingRect()
+    assert finite_path(x[:1], y[:1]).isEmpty()
