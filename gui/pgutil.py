@@ -216,15 +216,22 @@ class Markers(pg.ScatterPlotItem):
         super().setData(*args, **kargs)
 
     def _move(self, x: object, y: object) -> bool:
-        """Put the same points at new places (False: not the same points)."""
-        xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        """``setData(x, y)`` for the same points, none styled on its own, at new
+        places (False: not such points)."""
         data = self.data
-        if xs.shape != ys.shape or xs.shape != data.shape or xs.ndim != 1 or not xs.size:
-            return False
-        if np.any(data["sourceRect"]["w"] == 0) or np.any(data["size"] != -1) \
-                or any(v is not None for v in data["pen"]) \
+        if np.any(data["size"] != -1) or any(v is not None for v in data["pen"]) \
                 or any(v is not None for v in data["brush"]) \
                 or any(v is not None for v in data["symbol"]):
+            return False  # setData(x, y) would give them the item's style
+        return self.move_to(x, y)
+
+    def move_to(self, x: object, y: object) -> bool:
+        """Put the points at new places, each keeping its look and data
+        (False, and nothing done, if they are not as many as before)."""
+        xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        data = self.data
+        if xs.shape != ys.shape or xs.shape != data.shape or xs.ndim != 1 or not xs.size \
+                or np.any(data["sourceRect"]["w"] == 0):
             return False
         data["item"][...] = None  # pyqtgraph's SpotItems hold old records
         data["x"], data["y"] = xs, ys

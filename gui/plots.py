@@ -132,6 +132,13 @@ SOLUTION_LOOK = {
 """Size, brush and pen of a solution's star, by whether it is selected (made
 once: new pens for every redraw would make pyqtgraph render the symbols again)."""
 
+CURSOR_PENS = {
+    False: _pen(CURSOR, width=1.5),
+    True: _pen(GREY, width=1.0, dashes=[4.0, 4.0]),
+}
+"""The cursors' pen while a time is selected, and the faint one while none is
+(set only when the pen changes: setting one repaints the line)."""
+
 BAND_PLOTS = ("longitudinal", "lateral")
 """The plots that show the Monte Carlo clusters' bands."""
 
@@ -254,6 +261,7 @@ class PlotsPanel(QWidget):
         self._monotonic = True
         self._moving_cursor = False
         self._labels_key: tuple[str, str, str, bool] | None = None
+        self._solutions_shown: tuple[int, int | None] | None = None  # stars' count, selected
         self._hover: dict[str, list[tuple[str, Quantity, FloatArray]]] = {}
 
         self.plots: dict[str, pg.PlotWidget] = {}
@@ -697,12 +705,17 @@ class PlotsPanel(QWidget):
         chosen = self.selection.solution
         look = [SOLUTION_LOOK[i == chosen] for i in range(len(result.solutions))]
         xs = [abs(s.roll_number) for s in result.solutions]
+        shown = (len(xs), chosen)  # the stars' number and looks
         for name, attr in (("longitudinal", "rest_x"), ("lateral", "rest_y")):
             ys = [getattr(s, attr) / length for s in result.solutions]
-            self.solution_markers[name].setData(
+            markers = self.solution_markers[name]
+            if shown == self._solutions_shown and markers.move_to(xs, ys):
+                continue  # an edit moved the stars: their looks stay
+            markers.setData(
                 x=xs, y=ys, size=[size for size, _, _ in look],
                 brush=[brush for _, brush, _ in look], pen=[pen for _, _, pen in look],
                 data=list(range(len(result.solutions))))
+        self._solutions_shown = shown
 
     def _draw_labels(self) -> None:
         result = self._result
@@ -735,12 +748,13 @@ class PlotsPanel(QWidget):
         t = self.selection.time
         faint = t is None
         x = self.roll_number_at(t) if t is not None else self.cursors[PLOT_NAMES[0]].value()
+        pen = CURSOR_PENS[faint]
         for line in self.cursors.values():
-            with QSignalBlocker(line):
-                line.setValue(x)
-            line.setPen(_pen(GREY if faint else CURSOR, width=1.0 if faint else 1.5,
-                             dashes=[4.0, 4.0] if faint else None))
-            line.update()
+            if line.value() != x:
+                with QSignalBlocker(line):
+                    line.setValue(x)
+            if line.pen != pen:  # setting a pen repaints the line
+                line.setPen(pen)
 
     # Reacting ------------------------------------------------------------
     def _on_result_changed(self, result: Result) -> None:
@@ -786,7 +800,8 @@ class PlotsPanel(QWidget):
 
     def _place_cursors_pen(self) -> None:
         for line in self.cursors.values():
-            line.setPen(_pen(CURSOR, width=1.5))
+            if line.pen != CURSOR_PENS[False]:
+                line.setPen(CURSOR_PENS[False])
 
     def _on_solution_clicked(self, item: pg.ScatterPlotItem, points: list,
                              event: object) -> None:
