@@ -13,7 +13,6 @@ full one.
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Sequence
 
 import numpy as np
@@ -23,7 +22,7 @@ from PySide6.QtCore import QRectF
 from PySide6.QtGui import QPainter, QPainterPath, QPen
 from PySide6.QtWidgets import QStyleOptionGraphicsItem, QWidget
 
-from .pgutil import pixel_size, span
+from .pgutil import finite_path, pixel_size, span
 
 FloatArray = NDArray[np.float64]
 
@@ -55,22 +54,6 @@ def thinned(stride: int, *curves: ArrayLike, always: ArrayLike = ()) -> NDArray[
         keep[edges] = True
         keep[edges + 1] = True
     return np.flatnonzero(keep)
-
-
-def finite_path(x: FloatArray, y: FloatArray) -> QPainterPath:
-    """The line through (x, y), broken wherever y is NaN: one subpath per run
-    of numbers (what pyqtgraph's ``connect="finite"`` draws, built from a
-    polygon per run rather than pyqtgraph's byte stream, in two thirds of
-    the time)."""
-    path = QPainterPath()
-    if y.size < 2:
-        return path
-    ok = np.isfinite(y) & np.isfinite(x)
-    edges = (np.flatnonzero(ok[1:] != ok[:-1]) + 1).tolist()
-    for lo, hi in itertools.pairwise([0, *edges, y.size]):
-        if ok[lo] and hi - lo > 1:
-            path.addPath(pg.arrayToQPath(x[lo:hi], y[lo:hi], connect="all", finiteCheck=False))
-    return path
 
 
 class LineSet(pg.GraphicsObject):

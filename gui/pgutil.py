@@ -2,17 +2,27 @@
 
 from __future__ import annotations
 
+import itertools
 import math
-from typing import Final
+from typing import Final, cast
 
 import numpy as np
 import pyqtgraph as pg
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen, QStaticText
+from PySide6.QtGui import (
+    QColor,
+    QFont,
+    QFontMetricsF,
+    QPainter,
+    QPainterPath,
+    QPen,
+    QStaticText,
+)
 from PySide6.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 Span = tuple[float, float]
+FloatArray = NDArray[np.float64]
 
 
 def settle(*views: pg.PlotWidget | pg.ViewBox) -> None:
@@ -71,22 +81,72 @@ def _padded(x: ArrayLike, y: ArrayLike, item: pg.GraphicsItem, pad_px: float) ->
     return QRectF(xs[0] - dx, ys[0] - dy, xs[1] - xs[0] + 2 * dx, ys[1] - ys[0] + 2 * dy)
 
 
-class Curve(pg.PlotCurveItem):
-    """A PlotCurveItem whose bounds cost little to work out again.
+def finite_path(x: FloatArray, y: FloatArray) -> QPainterPath:
+    """The line through (x, y), broken wherever y is NaN: one subpath per run
+    of numbers (what pyqtgraph's ``connect="finite"`` draws, built from a
+    polygon per run rather than pyqtgraph's byte stream, in two thirds of
+    the time)."""
+    path = QPainterPath()
+    if y.size < 2:
+        return path
+    ok = np.isfinite(y) & np.isfinite(x)
+    edges = (np.flatnonzero(ok[1:] != ok[:-1]) + 1).tolist()
+    for lo, hi in itertools.pairwise([0, *edges, y.size]):
+        if ok[lo] and hi - lo > 1:
+            path.addPath(pg.arrayToQPath(x[lo:hi], y[lo:hi], connect="all", finiteCheck=False))
+    return path
 
-    For lines without a fill or a shadow (the bounds leave those out): the
-    finite extent of the data plus the pen's half width in pixels, as
-    pyqtgraph gives, without its per-axis NaN-aware passes and pixel vectors.
+
+class Polyline(pg.GraphicsObject):
+    """A line through points, broken where a coordinate is NaN, in one pen.
+
+    What a PlotCurveItem draws for the trajectory views' few short lines, at
+    a fraction of its cost per ``setData`` and per paint (it has none of the
+    curve's fill, shadow, step, log or downsampling options). Shown in a
+    legend like a curve (``opts`` holds what the legend's sample reads).
     """
 
-    _boundingRect: QRectF | None  # noqa: N815 (pyqtgraph's cache; None after a change)
+    def __init__(self, pen: QPen, name: str | None = None, antialias: bool = False) -> None:
+        super().__init__()
+        self.opts: dict[str, object] = {"pen": pen, "antialias": antialias, "name": name}
+        self._pen = pen
+        self._x: FloatArray = np.zeros(0)
+        self._y: FloatArray = np.zeros(0)
+        self._path = QPainterPath()
+        self._rect: QRectF | None = None
+
+    def name(self) -> str | None:
+        """The legend's name for the line."""
+        return cast("str | None", self.opts["name"])
+
+    def getData(self) -> tuple[FloatArray, FloatArray]:  # noqa: N802 (pyqtgraph's name)
+        """The points (x, y)."""
+        return self._x, self._y
+
+    def setData(self, x: ArrayLike, y: ArrayLike, **_options: object) -> None:  # noqa: N802
+        """Draw the line through (x, y) (``connect`` and the like are accepted and
+        ignored: a NaN always breaks the line)."""
+        self._x, self._y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        self._path = finite_path(self._x, self._y)
+        self.prepareGeometryChange()
+        self._rect = None
+        self.update()
+
+    def viewTransformChanged(self) -> None:  # noqa: N802 (pyqtgraph's hook)
+        self.prepareGeometryChange()  # the pen's width in data units changed
+        self._rect = None
 
     def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
-        if self._boundingRect is None:
-            if self.xData is None or not len(self.xData):
-                return QRectF()
-            self._boundingRect = _padded(self.xData, self.yData, self, self.pixelPadding())
-        return self._boundingRect
+        if self._rect is None:
+            self._rect = _padded(self._x, self._y, self, self._pen.widthF() + 1.0) \
+                if self._x.size else QRectF()
+        return self._rect
+
+    def paint(self, p: QPainter, option: QStyleOptionGraphicsItem,
+              widget: QWidget | None = None) -> None:
+        p.setRenderHint(QPainter.RenderHint.Antialiasing, bool(self.opts["antialias"]))
+        p.setPen(self._pen)
+        p.drawPath(self._path)
 
 
 class RangeFrame:

@@ -15,12 +15,13 @@ the cursor time, else the first solution. Every number comes from the
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
 from PySide6.QtCore import QEvent, QObject, QPoint, QRect, Qt
-from PySide6.QtGui import QResizeEvent
+from PySide6.QtGui import QPen, QResizeEvent
 from PySide6.QtWidgets import QGridLayout, QHBoxLayout, QLabel, QSplitter, QVBoxLayout, QWidget
 
 from core import Result
@@ -30,9 +31,9 @@ from core.units import UnitSystem
 
 from .document import Document
 from .pgutil import (
-    Curve,
     Markers,
     PointLabels,
+    Polyline,
     RangeFrame,
     Span,
     cache_plot_furniture,
@@ -95,24 +96,31 @@ def circle(x: float, y: float, radius: float, points: int = 73) -> tuple[FloatAr
 
 
 def _curve(plot: pg.PlotWidget, x: list[float], y: list[float], **opts: object
-           ) -> Markers | Curve:
+           ) -> Markers | Polyline:
     """An item on ``plot`` that its range frame, not its bounds, keeps in view:
     markers (``symbol`` given, with PlotDataItem's symbolSize, symbolPen and
-    symbolBrush) as :class:`Markers`, a line as a :class:`Curve` (both cost a
-    fraction of a PlotDataItem's setData and paint)."""
-    item: Markers | Curve
+    symbolBrush) as :class:`Markers`, a line (``pen``, ``antialias``) as a
+    :class:`Polyline`; either is listed in the plot's legend when it has a
+    ``name`` (both cost a fraction of a PlotDataItem's setData and paint)."""
+    item: Markers | Polyline
+    name = cast("str | None", opts.get("name"))
     if "symbol" in opts:
         item = Markers(x=x, y=y, symbol=opts["symbol"], size=opts.get("symbolSize", 7),
                        pen=pg.mkPen(opts.get("symbolPen")),
-                       brush=pg.mkBrush(opts.get("symbolBrush")), name=opts.get("name"))
+                       brush=pg.mkBrush(opts.get("symbolBrush")), name=name)
     else:
-        item = Curve(x, y, **opts)
-    plot.getPlotItem().addItem(item, ignoreBounds=True)
+        item = Polyline(cast(QPen, opts["pen"]), name=name,
+                        antialias=bool(opts.get("antialias", False)))
+        item.setData(x, y)
+    box = plot.getPlotItem()
+    box.addItem(item, ignoreBounds=True)
+    if name is not None and box.legend is not None and isinstance(item, Polyline):
+        box.legend.addItem(item, name)  # a PlotItem lists only its data items itself
     return item
 
 
 def _pen(color: tuple[int, int, int], width: float = 1.5,
-         style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> object:
+         style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> QPen:
     return pg.mkPen(color=color, width=width, style=style)
 
 

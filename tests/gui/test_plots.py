@@ -340,7 +340,7 @@ def test_lines_draw_about_a_sample_a_pixel_and_more_when_zoomed(qtbot, panel, do
 def test_finite_path_breaks_at_every_gap_like_pyqtgraphs_finite_lines():
     import pyqtgraph as pg
 
-    from gui.lineset import finite_path
+    from gui.pgutil import finite_path
 
     x = np.linspace(0.0, 1.0, 40)
     y = np.sin(6 * x)
