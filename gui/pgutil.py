@@ -296,7 +296,9 @@ class Markers(pg.ScatterPlotItem):
         data["item"][...] = None  # pyqtgraph's SpotItems hold old records
         data["x"], data["y"] = xs, ys
         self.prepareGeometryChange()
-        self.informViewBoundsChanged()
+        view = self.getViewBox()
+        if view is not None and self in getattr(view, "addedItems", ()):
+            self.informViewBoundsChanged()  # its bounds count in the view's auto-range
         self.bounds = [None, None]
         self.invalidate()
         self.sigPlotChanged.emit(self)
