@@ -149,6 +149,55 @@ class Polyline(pg.GraphicsObject):
         p.drawPath(self._path)
 
 
+class SteadyAxis(pg.AxisItem):
+    """An AxisItem that works its bounds out again only when it, its view or
+    its style change.
+
+    With a grid, an axis's bounds take in its whole view, and pyqtgraph maps
+    the view's rectangle into the axis on every call; the scene asks each
+    axis several times a paint.
+    """
+
+    def __init__(self, orientation: str, **options: object) -> None:
+        self._rect: QRectF | None = None
+        super().__init__(orientation, **options)
+        self.geometryChanged.connect(self._forget)
+
+    def _forget(self) -> None:
+        self._rect = None
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
+        if self._rect is None:
+            self._rect = super().boundingRect()
+        return QRectF(self._rect)
+
+    def setGrid(self, grid: float | bool) -> None:  # noqa: N802 (pyqtgraph's name)
+        self._rect = None
+        super().setGrid(grid)
+
+    def setStyle(self, **kwargs: object) -> None:  # noqa: N802 (pyqtgraph's name)
+        self._rect = None
+        super().setStyle(**kwargs)
+
+    def _linkToView_internal(self, view: pg.ViewBox) -> None:  # noqa: N802 (pyqtgraph's name)
+        super()._linkToView_internal(view)
+        view.geometryChanged.connect(self._forget)
+        self._rect = None
+
+    def unlinkFromView(self) -> None:  # noqa: N802 (pyqtgraph's name)
+        view = self.linkedView()
+        if view is not None:
+            view.geometryChanged.disconnect(self._forget)
+        self._rect = None
+        super().unlinkFromView()
+
+
+def steady_axes(*sides: str) -> dict[str, SteadyAxis]:
+    """``axisItems`` for a PlotWidget: a :class:`SteadyAxis` on each of ``sides``
+    (default left and bottom; a PlotItem shows every axis it is given)."""
+    return {side: SteadyAxis(side) for side in sides or ("left", "bottom")}
+
+
 class RangeFrame:
     """An invisible item that alone decides its view's auto-range.
 

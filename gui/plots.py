@@ -37,7 +37,15 @@ from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
 from .lineset import LineSet
-from .pgutil import Markers, RangeFrame, cache_plot_furniture, set_data, settle, span
+from .pgutil import (
+    Markers,
+    RangeFrame,
+    cache_plot_furniture,
+    set_data,
+    settle,
+    span,
+    steady_axes,
+)
 from .selection import Selection
 
 FloatArray = NDArray[np.float64]
@@ -316,7 +324,8 @@ class PlotsPanel(QWidget):
         grid.setSpacing(4)
         grid.setContentsMargins(0, 0, 0, 0)
         for i, name in enumerate(PLOT_NAMES):
-            widget = pg.PlotWidget()
+            sides = ("left", "bottom", "right") if name == "yaw" else ("left", "bottom")
+            widget = pg.PlotWidget(axisItems=steady_axes(*sides))
             _style_plot(widget, TITLES[name])
             widget.setMinimumSize(260, 180)
             self.plots[name] = widget

@@ -40,6 +40,7 @@ from .pgutil import (
     set_data,
     settle,
     span,
+    steady_axes,
 )
 from .selection import Selection
 from .solutions_table import display_units
@@ -183,7 +184,7 @@ class TrajectoryPanel(QWidget):
     # Construction ------------------------------------------------------------
     @staticmethod
     def _plot() -> pg.PlotWidget:
-        plot = pg.PlotWidget(background="w")
+        plot = pg.PlotWidget(background="w", axisItems=steady_axes())
         plot.setAspectLocked(True, ratio=1.0)
         plot.getViewBox().setDefaultPadding(0.06)  # room for the text labels at the edges
         plot.showGrid(x=True, y=True, alpha=0.15)

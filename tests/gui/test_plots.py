@@ -338,8 +338,6 @@ def test_lines_draw_about_a_sample_a_pixel_and_more_when_zoomed(qtbot, panel, do
 
 
 def test_finite_path_breaks_at_every_gap_like_pyqtgraphs_finite_lines():
-    import pyqtgraph as pg
-
     from gui.pgutil import finite_path
 
     x = np.linspace(0.0, 1.0, 40)
@@ -353,3 +351,35 @@ def test_finite_path_breaks_at_every_gap_like_pyqtgraphs_finite_lines():
     assert [i for i, p in enumerate(drawn) if p[2]] == [0, 9, 21]  # a new stroke after each gap
     assert ours.boundingRect() == theirs.boundingRect()
     assert finite_path(x[:1], y[:1]).isEmpty()
+
+
+def test_steady_axes_follow_a_resize_a_relink_and_the_grid(qtbot):
+    from gui.pgutil import steady_axes
+
+    widget = pg.PlotWidget(axisItems=steady_axes("left", "bottom", "right"))
+    qtbot.addWidget(widget)
+    widget.resize(400, 300)
+    widget.show()
+    qtbot.waitExposed(widget)
+    item = widget.getPlotItem()
+    item.showGrid(x=True, y=True, alpha=0.2)
+
+    def bounds_hold() -> bool:
+        return all(item.getAxis(side).boundingRect() == pg.AxisItem.boundingRect(
+            item.getAxis(side)) for side in ("left", "bottom", "right"))
+
+    QApplication.processEvents()
+    assert bounds_hold()
+    before = item.getAxis("left").boundingRect()
+    widget.resize(700, 500)
+    QApplication.processEvents()
+    assert item.getAxis("left").boundingRect() != before
+    assert bounds_hold()
+    other = pg.ViewBox()
+    item.scene().addItem(other)
+    item.getAxis("right").linkToView(other)
+    other.setGeometry(item.vb.sceneBoundingRect())
+    QApplication.processEvents()
+    assert bounds_hold()
+    item.showGrid(x=False, y=False)
+    assert bounds_hold()
