@@ -5,7 +5,9 @@ layouts from the label up to the window, and the next turn of the event loop
 lays the whole main window out again (docks, splitters, the status bar). A
 widget whose minimum and maximum sizes are equal does not invalidate its
 layout when its text changes: :class:`SteadyLabel` keeps a fixed size that
-fits the texts it has shown, and grows, once, for a longer one.
+fits the texts it has shown, and grows, once, for a longer one. Painting its
+own background, it is repainted alone (a transparent label's parents are
+repainted under it).
 """
 
 from __future__ import annotations
@@ -18,12 +20,15 @@ from PySide6.QtWidgets import QLabel, QWidget
 
 class SteadyLabel(QLabel):
     """A one-line label of a fixed size that fits ``samples`` and every text
-    it has shown (it grows for a longer text, never shrinks)."""
+    it has shown (it grows for a longer text, never shrinks). It fills its
+    background, so that a new text repaints it and not its parents."""
 
     def __init__(self, text: str = "", samples: Iterable[str] = (),
                  parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setTextFormat(Qt.TextFormat.PlainText)
+        # Opaque: a new text repaints the label alone, not the panel behind it.
+        self.setAutoFillBackground(True)
         self._room = 0  # the label's width beyond its text's (margins, indent)
         self._fit((*samples, text))
         super().setText(text)

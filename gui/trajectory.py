@@ -145,9 +145,11 @@ class TrajectoryPanel(QWidget):
         self._label_unit = ""
         self._scene_span: tuple[Span | None, Span | None] = (None, None)
 
-        self.title = QLabel()
+        self.title = SteadyLabel()
         self.title.setObjectName("trajectoryTitle")
-        self.title.setStyleSheet("font-weight: bold;")
+        bold = self.title.font()
+        bold.setBold(True)
+        self.title.setFont(bold)
         self.top = self._plot()
         self.top.installEventFilter(self)
         self.side = self._plot()
