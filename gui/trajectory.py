@@ -21,7 +21,7 @@ import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
 from PySide6.QtCore import QEvent, QObject, QPoint, QRect, Qt
-from PySide6.QtGui import QPen, QResizeEvent
+from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QPen, QResizeEvent
 from PySide6.QtWidgets import QGridLayout, QHBoxLayout, QLabel, QSplitter, QVBoxLayout, QWidget
 
 from core import Result
@@ -261,12 +261,32 @@ class TrajectoryPanel(QWidget):
             name.setToolTip(f"{column.symbol}: {column.name}")
             value = SteadyLabel("—", samples=["−000.0 km/h"])
             value.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-            value.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
             value.setToolTip(f"{column.symbol}: {column.name}")
             grid.addWidget(name, row, 0)
             grid.addWidget(value, row, 1)
             values[column.key] = value
+        # Copied all at once, with their names (labels whose text can be selected
+        # lay out and paint a text document each; these change on every edit).
+        copy = QAction("Copy the numbers", box)
+        copy.setShortcut(QKeySequence.StandardKey.Copy)
+        copy.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        copy.triggered.connect(self.copy_numbers)
+        box.addAction(copy)
+        box.setContextMenuPolicy(Qt.ContextMenuPolicy.ActionsContextMenu)
+        box.setFocusPolicy(Qt.FocusPolicy.ClickFocus)  # a click, then Ctrl+C
+        box.setToolTip("Right-click, or click and press Ctrl+C, to copy the numbers")
         return box, values
+
+    def numbers_text(self) -> str:
+        """The title and the numbers box, one "name<TAB>value" line each."""
+        lines = [self.title.text()]
+        for column in columns(SOLUTION_COLUMNS, NUMBER_KEYS):
+            lines.append(f"{NUMBER_LABELS[column.key]}\t{self.numbers[column.key].text()}")
+        return "\n".join(lines)
+
+    def copy_numbers(self) -> None:
+        """Put :meth:`numbers_text` on the clipboard (to paste into a report or a sheet)."""
+        QGuiApplication.clipboard().setText(self.numbers_text())
 
     # Reactions ---------------------------------------------------------------
     def _on_result_changed(self, *_: object) -> None:

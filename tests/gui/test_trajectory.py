@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QGuiApplication
 
 from core import edit
 from core.tables import SOLUTION_COLUMNS
@@ -120,6 +122,27 @@ def test_cursor_in_a_window_shows_a_hypothetical_ejection(panel, selection, docu
     assert panel.numbers["mu_slide"].text() == f"{expected.mu_slide:.3f}"
     x, y = data(panel.flight_item)
     assert (x[0], y[0]) == pytest.approx((ft(expected.eject_x), ft(expected.eject_y)))
+
+
+def test_the_numbers_copy_with_their_names_from_the_menu_and_ctrl_c(qtbot, panel, selection,
+                                                                    document):
+    s = document.result.solutions[0]
+    selection.select_solution(0, s.t)
+    box = panel.numbers_box
+    (copy,) = box.actions()
+    assert box.contextMenuPolicy() == Qt.ContextMenuPolicy.ActionsContextMenu
+    QGuiApplication.clipboard().clear()
+    copy.trigger()
+    lines = QGuiApplication.clipboard().text().splitlines()
+    assert lines[0] == "Solution 1 at 1.95 rolls"
+    assert lines[1] == f"roll number\t{abs(s.roll_number):.3f}"
+    assert "ejection speed\t64.2 mph" in lines
+    assert len(lines) == 1 + len(panel.numbers)
+    QGuiApplication.clipboard().clear()
+    qtbot.mouseClick(panel.numbers["t"], Qt.MouseButton.LeftButton)  # focuses the box
+    assert box.hasFocus()
+    qtbot.keyClick(box, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
+    assert QGuiApplication.clipboard().text() == panel.numbers_text()
 
 
 def test_cursor_outside_the_windows_says_no_ejection(panel, selection, document):
