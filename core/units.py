@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Final, Literal
 
 G: Final = 9.80665
@@ -51,6 +52,16 @@ class UnitSystem:
 
     def factor(self, quantity: Quantity) -> float:
         """SI value = shown value × factor (angles: radians = degrees × factor)."""
+        return self._factors[quantity]
+
+    def label(self, quantity: Quantity) -> str:
+        """The unit's name as a header shows it, e.g. ``ft`` or ``deg/s``."""
+        return self._labels[quantity]
+
+    # Made once per system: the table and the plots convert thousands of
+    # numbers on every edit.
+    @cached_property
+    def _factors(self) -> dict[str, float]:
         return {
             "length": self.length,
             "speed": self.speed,
@@ -60,10 +71,10 @@ class UnitSystem:
             "rate": math.pi / 180.0,
             "roll": 2.0 * math.pi,
             "none": 1.0,
-        }[quantity]
+        }
 
-    def label(self, quantity: Quantity) -> str:
-        """The unit's name as a header shows it, e.g. ``ft`` or ``deg/s``."""
+    @cached_property
+    def _labels(self) -> dict[str, str]:
         return {
             "length": self.length_label,
             "speed": self.speed_label,
@@ -73,7 +84,7 @@ class UnitSystem:
             "rate": "deg/s",
             "roll": "roll #",
             "none": "",
-        }[quantity]
+        }
 
     def to_si(self, value: float, quantity: Quantity) -> float:
         """Convert a shown value to SI (radians for angles)."""

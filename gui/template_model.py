@@ -101,6 +101,9 @@ _EDITABLE = _READ_ONLY | Qt.ItemFlag.ItemIsEditable
 _PAINT_ROLES = frozenset(int(r) for r in (
     Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.TextAlignmentRole,
     Qt.ItemDataRole.BackgroundRole, Qt.ItemDataRole.ForegroundRole, Qt.ItemDataRole.FontRole))
+_POINT, _TYPED, _DERIVED = range(3)
+"""What a template column holds: the point's number, a typed input, a computed number."""
+
 _DISPLAY = int(Qt.ItemDataRole.DisplayRole)
 _ALIGNMENT = int(Qt.ItemDataRole.TextAlignmentRole)
 _OTHER_ROLES = frozenset(int(r) for r in (Qt.ItemDataRole.EditRole, Qt.ItemDataRole.ToolTipRole))
@@ -264,6 +267,12 @@ class TemplateTableModel(QAbstractTableModel):
             row_drafts.setdefault(r, {})[k] = text
         typed_cache = self._typed_texts
         self._typed_texts = {}
+        kinds = [(col, _POINT if col.key == "point" else _TYPED if col.key in inputs
+                  else _DERIVED) for col in columns]
+        # A computed number from an older result is shaded (grey, italic).
+        plain_backs = [None if kind == _TYPED else window for _, kind in kinds]
+        plain_fores = [disabled if faded and kind == _DERIVED else None for _, kind in kinds]
+        plain_fonts = [italic if faded and kind == _DERIVED else None for _, kind in kinds]
         for row in range(count):
             template = self._case.templates[row]
             # An edit changes one template: the others' typed texts are reused.
@@ -281,27 +290,22 @@ class TemplateTableModel(QAbstractTableModel):
                             if value is None or not math.isfinite(value) else \
                             format_number(system.from_si(value, col.quantity), col.decimals)
             self._typed_texts[typed_key] = typed_texts
-            texts, backs, fores, fonts = [], [], [], []
-            for col in columns:
-                key = col.key
-                typed = key in inputs
-                bad = bool(self._problems.get((row, key)))
-                if key == "point":
-                    text = str(row)
-                elif typed:
-                    text = typed_texts[key]
-                else:
-                    text = "—" if derived is None else \
-                        format_number(col.value(derived[row], system), col.decimals)
-                shade = faded and not typed and key != "point"
-                texts.append(text)
-                backs.append(PROBLEM_BACKGROUND if bad else None if typed else window)
-                fores.append(PROBLEM_TEXT if bad else disabled if shade else None)
-                fonts.append(italic if shade else None)
-            display.append(texts)
-            back.append(backs)
-            fore.append(fores)
-            font.append(fonts)
+            shown = derived[row] if derived is not None else None
+            display.append([
+                str(row) if kind == _POINT else typed_texts[col.key] if kind == _TYPED
+                else "—" if shown is None else format_number(col.value(shown, system),
+                                                             col.decimals)
+                for col, kind in kinds])
+            if not any(self._problems.get((row, col.key)) for col in columns):
+                back.append(plain_backs)  # rows without problems share their looks
+                fore.append(plain_fores)
+                font.append(plain_fonts)
+                continue
+            bad = [bool(self._problems.get((row, col.key))) for col in columns]
+            back.append([PROBLEM_BACKGROUND if b else v for b, v in zip(bad, plain_backs,
+                                                                        strict=True)])
+            fore.append([PROBLEM_TEXT if b else v for b, v in zip(bad, plain_fores, strict=True)])
+            font.append(list(plain_fonts))
         for role, cells in self._sum_row_cells(count).items():
             grid[role].append(cells)
         align.extend([[Qt.AlignmentFlag.AlignCenter if c.key == "point" else right
