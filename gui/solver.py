@@ -31,6 +31,7 @@ class Solver(QObject):
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
         self._typical = 0.0
+        self._solved = 0
         self._busy = False
         self._waiting: Case | None = None
         self._lock = threading.Lock()
@@ -62,16 +63,24 @@ class Solver(QObject):
 
     def _start(self, case: Case) -> None:
         def work() -> None:
-            start = time.perf_counter()
+            # The thread's own processor time: what the solve would take on the
+            # GUI thread. Its wall time also counts the waits for the interpreter
+            # while the GUI thread paints, and would keep every solve off the
+            # GUI thread once one was slow.
+            start = time.thread_time()
             outcome = _solve(case)
             with contextlib.suppress(RuntimeError):  # the window closed meanwhile
-                self._done.emit(case, outcome, time.perf_counter() - start)
+                self._done.emit(case, outcome, time.thread_time() - start)
 
         threading.Thread(target=work, name="otm-solve", daemon=True).start()
 
     def _measure(self, duration: float) -> None:
         # A moving average: one slow solve (a garbage collection, a busy
-        # machine) does not send the next ones off the GUI thread.
+        # machine) does not send the next ones off the GUI thread. The first
+        # solve pays the session's first-call costs and is not counted.
+        self._solved += 1
+        if self._solved == 1:
+            return
         self._typical = duration if self._typical == 0.0 else \
             0.7 * self._typical + 0.3 * duration
 

@@ -4,6 +4,10 @@
 
 Targets: cold start to the window shown with the example ≤ 1.5 s; median
 time from a cell edit to all plots redrawn ≤ 30 ms; peak memory ≤ 250 MB.
+The edits are solved where the application decides, as for a user: on the
+GUI thread while solves are quicker than a frame, else on the worker thread
+(then the time includes the wait for its result); it prints how many were
+solved within the edit.
 Runs offscreen unless QT_QPA_PLATFORM says otherwise, with settings of its
 own (a fresh XDG_CONFIG_HOME), so the window has its first-start layout and
 not whatever layout the last session saved. A first, uncounted run compiles
@@ -37,25 +41,30 @@ print("shown", flush=True)
 from core.edit import set_template_values
 from core.units import FOOT
 import pyqtgraph as pg
-doc = window.document
-doc.solver.frame_budget = float("inf")  # measure the edit with its solve, every time
+from PySide6.QtCore import QEventLoop
+doc = window.document  # its solver decides, as for a user, where each edit is solved
 model = window.templates.model
 views = window.plots.findChildren(pg.GraphicsView) + window.trajectory.findChildren(pg.GraphicsView)
 for _ in range(3):
     app.processEvents()
-frames, handled = [], []
+frames, handled, at_once = [], [], 0
 for i in range(60):
     ds = doc.case.templates[5].ds + (0.1 if i % 2 == 0 else -0.1) * FOOT
     start = time.perf_counter()
     model.setData(model.index(5, 2), f"{{ds / FOOT:.4f}}")  # solves and updates every view
     handled.append(time.perf_counter() - start)
+    if i >= 5:
+        at_once += doc.result.case is doc.case
+    while doc.result.case is not doc.case:  # solved on the worker thread: wait for it
+        app.processEvents(QEventLoop.ProcessEventsFlag.WaitForMoreEvents)
     # The views repaint when control returns to the event loop: a graphics scene
     # queues its changes, and the paint that shows them follows in the same turn.
     app.processEvents()
     app.processEvents()
     frames.append(time.perf_counter() - start)
     assert doc.result is not None and not doc.stale
-print("edit", statistics.median(frames[5:]), statistics.median(handled[5:]), len(views), flush=True)
+print("edit", statistics.median(frames[5:]), statistics.median(handled[5:]), len(views),
+      at_once, len(frames) - 5, flush=True)
 print("rss", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, flush=True)
 print("size", window.width(), window.height(), flush=True)
 """
@@ -72,7 +81,7 @@ def main() -> None:
     edits: list[float] = []
     wholes: list[float] = []  # the edit handled, before the paint
     rss = 0.0
-    views = 0
+    views = at_once = counted = 0
     size = "?"
     for run in range(4):
         start = time.perf_counter()
@@ -87,6 +96,8 @@ def main() -> None:
                 edits.append(float(rest[0]))
                 wholes.append(float(rest[1]))
                 views = int(rest[2])
+                at_once += int(rest[3])
+                counted += int(rest[4])
             elif word == "rss":
                 rss = max(rss, float(rest[0]))
             elif word == "size":
@@ -100,7 +111,8 @@ def main() -> None:
     print(f"cell edit to all plots redrawn ({views} plot views, window {size}): median "
           f"{statistics.median(edits) * 1e3:.1f} ms (runs: "
           f"{', '.join(f'{e * 1e3:.1f}' for e in edits)}); of which the edit handled "
-          f"before the paint: {statistics.median(wholes) * 1e3:.1f} ms")
+          f"before the paint: {statistics.median(wholes) * 1e3:.1f} ms; solved within the "
+          f"edit (on the GUI thread) for {at_once} of {counted} edits")
     print(f"peak memory: {rss / 1024:.0f} MB")
 
 
