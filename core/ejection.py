@@ -5,6 +5,7 @@ landing and slide, chained from Eqs 1–38 and vectorised over ejection times.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import cast
@@ -94,6 +95,21 @@ class EjectionStates:
         """Horizontal distance in the air ‖v_h‖·Δt_air [m]."""
         return self.horizontal_speed * self.air_time
 
+    def part(self, index: slice | NDArray[np.intp]) -> EjectionStates:
+        """The states at ``index`` of these (one-dimensional) arrays."""
+        # vars() holds the fields in their order (the dataclass sets them so).
+        return EjectionStates(*[value[index] for value in vars(self).values()])
+
+    @staticmethod
+    def join(parts: Sequence[EjectionStates]) -> EjectionStates:
+        """One-dimensional states end to end, in the order given (at least one)."""
+        filled = [p for p in parts if p.t.size]
+        if len(filled) <= 1:
+            return filled[0] if filled else parts[0]
+        return EjectionStates(*[np.concatenate(values)
+                                for values in zip(*(vars(p).values() for p in filled),
+                                                  strict=True)])
+
     def rest(self, mu_slide: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """The occupant's point of rest (x, y) [m] for μ_slide [-]: landing + slide."""
         d = self.slide_energy / np.asarray(mu_slide, dtype=float)
@@ -153,9 +169,10 @@ def ejections(t: FloatArray, veh: VehicleState, *, chi: Number, rho: Number, phi
     h_max, vz_land, t_air = flight(ez, vz)
     dx, dy = throw(vx, vy, t_air)
     vh = np.hypot(vx, vy)
+    moving = vh > 0.0
     with np.errstate(invalid="ignore", divide="ignore"):
-        inv = np.where(vh > 0.0, 1.0 / vh, 0.0)
-    ux = np.where(vh > 0.0, vx * inv, nan)
+        inv = np.where(moving, 1.0 / vh, 0.0)
+    ux = np.where(moving, vx * inv, nan)
     uy = vy * inv
     return EjectionStates(
         t=t, vehicle_x=veh.x, vehicle_y=veh.y, vehicle_distance=veh.distance,

@@ -42,9 +42,9 @@ class Attitude(NamedTuple):
 
 def attitude(roll: ArrayLike, yaw: ArrayLike, phi: float) -> Attitude:
     """The :class:`Attitude` for roll θ [rad], yaw ψ [rad] and seat angle φ [rad]."""
-    roll = np.asarray(roll, dtype=float)
     yaw = np.asarray(yaw, dtype=float)
-    return Attitude(np.cos(yaw), np.sin(yaw), np.cos(roll + phi), np.sin(roll + phi))
+    seat = np.asarray(roll, dtype=float) + phi  # θ + φ
+    return Attitude(np.cos(yaw), np.sin(yaw), np.cos(seat), np.sin(seat))
 
 
 def seat_offset(chi: float, rho: float,
@@ -107,8 +107,9 @@ def radial_speed(delta_roll: ArrayLike, roll_rate: ArrayLike, rho: float,
     w = np.abs(np.asarray(roll_rate, dtype=float))
     # a_r < a_r,max  <=>  2γ/Δt² < ρ w²  <=>  Δθ² > 2γ/ρ  (Δt = Δθ/w)
     accel_limited = d * d * rho > 2.0 * gamma
+    moving = d > 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
-        by_gamma = np.where(d > 0.0, 2.0 * gamma * w / np.where(d > 0.0, d, 1.0), 0.0)
+        by_gamma = np.where(moving, 2.0 * gamma * w / np.where(moving, d, 1.0), 0.0)
     return np.where(accel_limited, by_gamma, rho * w * d)  # Eq. (32)
 
 

@@ -183,9 +183,11 @@ class VehicleMotion:
         self._dt = np.diff(t)
         self._inner_t = t[1:-1]
         self._inv_dt = 1.0 / self._dt
-        self._table = np.column_stack([self.alpha, self.roll, self.yaw,
-                                       self.kappa * self.roll_rate, self.yaw_rate])
-        self._slope = np.diff(self._table, axis=0)
+        # The piecewise-linear quantities α, θ, ψ, κθ̇, ψ̇ as rows: their values at
+        # the templates and their changes over each interval.
+        self._lines = np.vstack([self.alpha, self.roll, self.yaw,
+                                 self.kappa * self.roll_rate, self.yaw_rate])
+        self._slopes = np.diff(self._lines, axis=1)
         if self.path_model != "polyline":
             self._build_spline()
 
@@ -206,9 +208,10 @@ class VehicleMotion:
         shape = t.shape
         t = t.ravel()
         k, frac = self.locate(t)
-        # One gather for all piecewise-linear quantities: α, θ, ψ, κθ̇, ψ̇.
-        lin = self._table[k] + frac[:, None] * self._slope[k]
-        alpha, roll, yaw, roll_rate, yaw_rate = lin.T
+        # One gather for all piecewise-linear quantities: α, θ, ψ, κθ̇, ψ̇ (``take``
+        # along rows is several times faster than fancy indexing of columns).
+        lin = self._lines.take(k, axis=1) + frac * self._slopes.take(k, axis=1)
+        alpha, roll, yaw, roll_rate, yaw_rate = lin
         speed = self.speed(t)
         distance = self.distance(t)
         if self.path_model == "polyline":
@@ -261,7 +264,7 @@ class VehicleMotion:
         return state.x, state.y
 
     def _build_spline(self) -> None:
-        """Knots: each template interval cut into equal steps ≤ 5 ms."""
+        """Knots: each template interval cut into equal steps ≤ KNOT_SPACING."""
         counts = np.maximum(1, np.ceil(np.diff(self.t) / KNOT_SPACING).astype(int))
         self._knot_count = counts.astype(float)
         self._knot_offset = np.concatenate([[0], np.cumsum(counts)[:-1]])
@@ -272,16 +275,19 @@ class VehicleMotion:
         lo, hi = tk[:-1], tk[1:]
         half = 0.5 * (hi - lo)
         nodes = (lo + half)[:, None] + half[:, None] * GAUSS_NODES[None, :]
-        vx, vy = self.velocity(nodes)
-        dx = np.sum(vx * GAUSS_WEIGHTS, axis=1) * half  # Eq. (8), per knot interval
-        dy = np.sum(vy * GAUSS_WEIGHTS, axis=1) * half  # Eq. (9), per knot interval
-        xk = self.x[0] + np.concatenate([[0.0], np.cumsum(dx)])
-        yk = self.y[0] + np.concatenate([[0.0], np.cumsum(dy)])
-        vxk, vyk = self.velocity(tk)
+        # One evaluation of ẋ, ẏ at the Gauss nodes and at the knots; rows x, y.
+        velocity = np.vstack(self.velocity(np.concatenate([nodes.ravel(), tk])))
+        at_nodes = velocity[:, :nodes.size].reshape(2, *nodes.shape)
+        at_knots = velocity[:, nodes.size:]
+        step_xy = np.sum(at_nodes * GAUSS_WEIGHTS, axis=2) * half  # Eqs. (8), (9) per interval
+        start = np.array([[self.x[0]], [self.y[0]]])
+        knots_xy = start + np.concatenate([np.zeros((2, 1)), np.cumsum(step_xy, axis=1)], axis=1)
         self._knots = tk
-        # Per knot interval: x and y cubic coefficients (highest power first).
-        self._coef = np.hstack([hermite_coefficients(tk, xk, vxk),
-                                hermite_coefficients(tk, yk, vyk)])
+        # Rows: the x, then the y cubic coefficients (highest power first) of each
+        # knot interval, as hermite_coefficients gives them.
+        pieces = hermite_pieces(np.diff(tk), knots_xy[:, :-1], knots_xy[:, 1:],
+                                at_knots[:, :-1], at_knots[:, 1:])
+        self._coef = np.vstack([p[axis] for axis in (0, 1) for p in pieces])
 
     def _spline_position(self, k: NDArray[np.intp],
                          frac: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -290,9 +296,9 @@ class VehicleMotion:
         j = np.minimum(np.floor(frac * n), n - 1.0)
         g = self._knot_offset[k] + j.astype(np.intp)
         d = (frac - j / n) * self._dt[k]
-        c = self._coef[g]
-        x = ((c[:, 0] * d + c[:, 1]) * d + c[:, 2]) * d + c[:, 3]
-        y = ((c[:, 4] * d + c[:, 5]) * d + c[:, 6]) * d + c[:, 7]
+        c = self._coef.take(g, axis=1)
+        x = ((c[0] * d + c[1]) * d + c[2]) * d + c[3]
+        y = ((c[4] * d + c[5]) * d + c[6]) * d + c[7]
         return x, y
 
     # Roll and yaw ------------------------------------------------------------
