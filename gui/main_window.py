@@ -43,12 +43,12 @@ from resources import resource
 
 from .autosave import Autosaver, default_folder
 from .document import Document
+from .labels import SteadyLabel
 from .paper import PAPERS, default_paper
 from .parameters import ParametersPanel
 from .plots import PlotsPanel
 from .selection import Selection
 from .solutions_table import SolutionsTable
-from .steady import SteadyLabel
 from .template_editor import TemplateEditor
 from .trajectory import TrajectoryPanel
 from .uncertainty_panel import UncertaintyPanel

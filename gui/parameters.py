@@ -44,7 +44,7 @@ from core.edit import get_field, set_field
 from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
-from .steady import SteadyLabel
+from .labels import SteadyLabel
 
 SEAT_FORMS = ("offsets", "polar")
 """How the seat is shown: lateral/height offsets from the CG, or ρ and φ."""

@@ -19,7 +19,7 @@ import pyqtgraph as pg
 from numpy.typing import NDArray
 from pyqtgraph.GraphicsScene.mouseEvents import MouseClickEvent
 from PySide6.QtCore import QEvent, QObject, QPointF, QSignalBlocker, Qt
-from PySide6.QtGui import QAction, QPen, QResizeEvent
+from PySide6.QtGui import QAction, QPen
 from PySide6.QtWidgets import (
     QCheckBox,
     QGridLayout,
@@ -36,6 +36,7 @@ from core.uncertainty import UncertaintyResult, baseline_candidates
 from core.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
+from .labels import ElidedLabel
 from .lineset import LineSet
 from .pgutil import (
     Markers,
@@ -196,38 +197,6 @@ def _style_plot(widget: pg.PlotWidget, title: str) -> None:
 
 def _roll_direction_text(direction: float) -> str:
     return "left-side leading" if direction < 0 else "right-side leading"
-
-
-class ElidedLabel(QLabel):
-    """A one-line label that may be narrower than its text: it then ends in
-    "…" and shows the whole text as its tooltip (so a header row never
-    widens the window)."""
-
-    def __init__(self, text: str = "", parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self._full = ""
-        self.setTextFormat(Qt.TextFormat.PlainText)
-        self.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
-        self.setMinimumWidth(40)
-        self.set_full_text(text)
-
-    def full_text(self) -> str:
-        """The text before eliding."""
-        return self._full
-
-    def set_full_text(self, text: str) -> None:
-        """Show ``text``, elided to the label's width."""
-        self._full = text
-        self.setToolTip(text)
-        self._elide()
-
-    def _elide(self) -> None:
-        self.setText(self.fontMetrics().elidedText(self._full, Qt.TextElideMode.ElideRight,
-                                                   max(self.width(), 40)))
-
-    def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802 (Qt's name)
-        super().resizeEvent(event)
-        self._elide()
 
 
 class PlotsPanel(QWidget):

@@ -28,6 +28,7 @@ from core.tables import SOLUTION_COLUMNS, format_number
 from core.units import US, UnitSystem, unit_system
 
 from .document import Document
+from .labels import ElidedLabel
 from .selection import Selection
 
 ModelIndex = QModelIndex | QPersistentModelIndex
@@ -192,7 +193,7 @@ class SolutionsTable(QTableView):
         super().__init__(parent)
         self.document = document
         self.selection = selection
-        self.summary = QLabel(self)
+        self.summary = ElidedLabel(parent=self)
         self.summary.setObjectName("solutionsSummary")
         self.summary.setContentsMargins(6, 2, 6, 2)
         self.summary.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
@@ -262,12 +263,14 @@ class SolutionsTable(QTableView):
         self.solutions_model.set_contents(result.solutions if result else (), system, stale)
         if result is None:
             message = "The case has problems; nothing solved yet." if stale else "Not solved yet."
-            self.summary.setText("")
+            text = ""
         else:
             message = "" if result.solutions else no_solution_text(result, system)
             suffix = " — out of date: the case has problems" if stale else ""
-            self.summary.setText(summary_text(result) + suffix)
-        self.summary.setToolTip(STALE_TIP if stale else "")
+            text = summary_text(result) + suffix
+        self.summary.set_full_text(text)  # elided to the table's width; all of it as the tip
+        if stale:
+            self.summary.setToolTip(f"{text}\n{STALE_TIP}" if text else STALE_TIP)
         self.placeholder.setText(message)
         self.placeholder.setVisible(bool(message))
         self._place_overlays()

@@ -30,6 +30,7 @@ from core.tables import SOLUTION_COLUMNS, columns
 from core.units import UnitSystem
 
 from .document import Document
+from .labels import SteadyLabel
 from .pgutil import (
     Markers,
     PointLabels,
@@ -44,7 +45,6 @@ from .pgutil import (
 )
 from .selection import Selection
 from .solutions_table import display_units
-from .steady import SteadyLabel
 
 FloatArray = NDArray[np.float64]
 

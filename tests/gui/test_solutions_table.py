@@ -58,7 +58,7 @@ def test_two_solutions_of_the_paper_case_in_feet_and_mph(table):
 
 def test_summary_counts_solutions_candidates_and_bands(table, document):
     result = document.result
-    text = table.summary.text()
+    text = table.summary.full_text()
     assert text.startswith("2 solutions · longitudinal: ")
     assert (f"longitudinal: {len(result.longitudinal_candidates)} candidates in "
             f"{len(result.longitudinal_bands)} bands") in text
@@ -96,7 +96,7 @@ def test_no_solution_says_so_and_selects_nothing(qtbot, table, selection, docume
     assert table.placeholder.text().startswith(
         "No ejection time brings the occupant within 2.0 ft of the point of rest")
     assert selected_rows(table) == []
-    assert table.summary.text().startswith("0 solutions")
+    assert table.summary.full_text().startswith("0 solutions")
     solved(qtbot, document, document.undo_stack.undo)
     assert table.model().rowCount() == 2
     assert not table.placeholder.isVisible()
@@ -123,7 +123,11 @@ def test_rows_fade_while_the_case_has_problems(qtbot, table, document):
     assert isinstance(brush, QBrush)
     assert brush.color().lightness() > 120
     assert "problems" in model.data(index, Qt.ItemDataRole.ToolTipRole)
-    assert "out of date" in table.summary.text()
+    assert "out of date" in table.summary.full_text()
+    table.resize(420, 240)  # too narrow for the whole line: it ends in "…", the tip has it
+    assert table.summary.text().endswith("…")
+    assert table.summary.toolTip().startswith(table.summary.full_text())
+    assert "problems" in table.summary.toolTip()
     solved(qtbot, document, document.undo_stack.undo)
     assert model.data(index, Qt.ItemDataRole.ForegroundRole) is None
 

@@ -1,11 +1,11 @@
-"""SteadyLabel: numbers that change without laying the window out again."""
+"""SteadyLabel and ElidedLabel: texts that change on every edit."""
 
 from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QObject
 from PySide6.QtWidgets import QApplication, QHBoxLayout, QLabel, QVBoxLayout, QWidget
 
-from gui.steady import SteadyLabel
+from gui.labels import ElidedLabel, SteadyLabel
 
 
 class LayoutRequests(QObject):
@@ -70,3 +70,18 @@ def test_it_fits_its_samples_grows_for_a_longer_text_and_never_shrinks(qtbot):
     grown = label.size()
     label.setText("1")
     assert label.size() == grown
+
+
+def test_an_elided_label_ends_in_an_ellipsis_when_narrow_and_shows_all_when_wide(qtbot):
+    text = "2 solutions · longitudinal: 14 candidates in 7 bands · lateral: 8 in 4 bands"
+    label = ElidedLabel(text)
+    label.setContentsMargins(6, 2, 6, 2)
+    qtbot.addWidget(label)
+    label.resize(150, 20)
+    label.show()
+    assert label.text().endswith("…")
+    assert label.fontMetrics().horizontalAdvance(label.text()) <= 150 - 12  # inside the margins
+    assert label.full_text() == text
+    assert label.toolTip() == text
+    label.resize(label.fontMetrics().horizontalAdvance(text) + 12, 20)
+    assert label.text() == text
