@@ -462,6 +462,12 @@ class PointLabels(pg.GraphicsObject):
         t = p.transform()
         x = t.m11() * self._x + t.m21() * self._y + t.dx()
         y = t.m12() * self._x + t.m22() * self._y + t.dy()
+        # A text over a point near the top of the view is drawn lower, inside it.
+        top = -math.inf
+        view = self.getViewBox()
+        if isinstance(view, pg.ViewBox) and t.m12() == 0.0:
+            _, (y0, y1) = view.viewRange()
+            top = min(t.m22() * y0, t.m22() * y1) + t.dy()
         p.resetTransform()
         p.setPen(self._pen)
         p.setFont(QFont())
@@ -469,4 +475,4 @@ class PointLabels(pg.GraphicsObject):
             if math.isfinite(px) and math.isfinite(py):
                 size = text.size()
                 p.drawStaticText(QPointF(px - size.width() / 2,
-                                         py - size.height() - self.GAP_PX), text)
+                                         max(py - size.height() - self.GAP_PX, top)), text)
