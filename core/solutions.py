@@ -394,15 +394,19 @@ def _bands(t: FloatArray, admissible: BoolArray, runs: _Runs, lows: FloatArray,
 
 
 def ejection_at(model: EjectionModel, case: Case, t: float) -> Ejection | None:
-    """The ejection at time ``t`` [s] against the case's POR; None if not admissible."""
+    """The ejection at time ``t`` [s] against the case's POR; None if not admissible
+    or if ``t`` is not in the roll, from trip (0) to rest (t_f)."""
     return ejections_at(model, case, np.array([float(t)]))[0]
 
 
 def ejections_at(model: EjectionModel, case: Case, t: FloatArray) -> list[Ejection | None]:
     """:func:`ejection_at` for many times [s] in one evaluation."""
-    st = model.states(np.asarray(t, dtype=float))
+    t = np.asarray(t, dtype=float)
+    st = model.states(t)
+    # The vehicle's motion is defined from trip to rest only (Eqs 1–10).
+    during = st.admissible & (t >= 0.0) & (t <= model.vehicle.roll_time)
     return [Ejection(*row) if ok else None
-            for row, ok in zip(_ejection_rows(st, case), st.admissible.tolist(), strict=True)]
+            for row, ok in zip(_ejection_rows(st, case), during.tolist(), strict=True)]
 
 
 _EJECTION_FIELDS = tuple(f.name for f in dataclasses.fields(Ejection))

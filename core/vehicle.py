@@ -293,7 +293,9 @@ class VehicleMotion:
                          frac: FloatArray) -> tuple[FloatArray, FloatArray]:
         # The knot interval follows from the template interval without a search.
         n = self._knot_count[k]
-        j = np.minimum(np.floor(frac * n), n - 1.0)
+        # Clipped: a time before trip stays on the first knot interval (one
+        # after rest on the last) instead of indexing another interval's cubic.
+        j = np.clip(np.floor(frac * n), 0.0, n - 1.0)
         g = self._knot_offset[k] + j.astype(np.intp)
         d = (frac - j / n) * self._dt[k]
         c = self._coef.take(g, axis=1)

@@ -133,6 +133,16 @@ def test_the_two_and_five_eighths_near_miss_is_rejected(result):
     assert -22 * FOOT < e.rest_y < -10 * FOOT
 
 
+def test_no_ejection_before_the_trip_or_after_rest(result):
+    """The vehicle's motion is defined from trip to rest only: outside it,
+    ejection_at answers None rather than extrapolating the templates."""
+    t_f = result.vehicle.roll_time
+    inside = [a + 1e-3 for a, _ in result.windows]
+    assert all(result.ejection_at(t) is not None for t in inside)
+    for t in (-0.2, -1e-9, t_f + 1e-9, t_f + 0.5):
+        assert result.ejection_at(t) is None
+
+
 def test_windows_are_the_leading_portal_window(result):
     model = result.model
     for a, b in result.windows:
