@@ -38,15 +38,8 @@ from core.units import Quantity, UnitSystem, unit_system
 from .document import Document
 from .labels import ElidedLabel
 from .lineset import LineSet
-from .pgutil import (
-    Markers,
-    RangeFrame,
-    cache_plot_furniture,
-    set_data,
-    settle,
-    span,
-    steady_axes,
-)
+from .pgutil import RangeFrame, cache_plot_furniture, set_data, settle, span
+from .plot_items import Markers, steady_axes
 from .selection import Selection
 
 FloatArray = NDArray[np.float64]

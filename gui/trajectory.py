@@ -31,18 +31,8 @@ from core.units import UnitSystem
 
 from .document import Document
 from .labels import SteadyLabel
-from .pgutil import (
-    Markers,
-    PointLabels,
-    Polyline,
-    RangeFrame,
-    Span,
-    cache_plot_furniture,
-    set_data,
-    settle,
-    span,
-    steady_axes,
-)
+from .pgutil import RangeFrame, Span, cache_plot_furniture, set_data, settle, span
+from .plot_items import Markers, PointLabels, Polyline, steady_axes
 from .selection import Selection
 from .solutions_table import display_units
 

@@ -354,7 +354,7 @@ def test_finite_path_breaks_at_every_gap_like_pyqtgraphs_finite_lines():
 
 
 def test_steady_axes_follow_a_resize_a_relink_and_the_grid(qtbot):
-    from gui.pgutil import steady_axes
+    from gui.plot_items import steady_axes
 
     widget = pg.PlotWidget(axisItems=steady_axes("left", "bottom", "right"))
     qtbot.addWidget(widget)
