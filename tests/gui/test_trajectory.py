@@ -139,6 +139,8 @@ def test_the_numbers_copy_with_their_names_from_the_menu_and_ctrl_c(qtbot, panel
     assert "ejection speed\t64.2 mph" in lines
     assert len(lines) == 1 + len(panel.numbers)
     QGuiApplication.clipboard().clear()
+    with qtbot.waitActive(panel):  # keys and focus go to the active window
+        panel.activateWindow()
     qtbot.mouseClick(panel.numbers["t"], Qt.MouseButton.LeftButton)  # focuses the box
     assert box.hasFocus()
     qtbot.keyClick(box, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
