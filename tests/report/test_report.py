@@ -487,7 +487,7 @@ def test_write_pdf_is_atomic_when_writing_fails(qapp: Any, tmp_path: Path, examp
         handle.write(data[: len(data) // 2])
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(report, "_write_chunks", half)
+    monkeypatch.setattr(report.output, "_write_chunks", half)
     with pytest.raises(OSError, match="No space left"):
         report.write_pdf(example, target)
     assert target.read_bytes() == b"the old report"
@@ -553,9 +553,10 @@ def test_paper_sizes_and_printer_setup(qapp: Any, example: Case):
 
 
 def test_report_module_stays_out_of_the_core():
-    source = (ROOT / "gui" / "report.py").read_text(encoding="utf-8")
-    assert "from core.solutions" not in source
-    assert "from core.ejection" not in source
+    for module in (ROOT / "gui" / "report").glob("*.py"):
+        source = module.read_text(encoding="utf-8")
+        assert "from core.solutions" not in source, module.name
+        assert "from core.ejection" not in source, module.name
 
 
 def test_the_monte_carlo_has_its_own_section(tmp_path):

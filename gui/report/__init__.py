@@ -1,0 +1,43 @@
+"""The printed report: one builder for print preview, print and PDF.
+
+A :class:`Report` solves a case and describes its pages once, as a flow of
+blocks (paragraphs, tables, charts) measured in points. The flow is cut into
+pages for the page size of the device it is painted on, tables split between
+rows with their header repeated, and :meth:`Report.paint` paints the pages
+with QPainter onto any paged device: a QPdfWriter (:func:`write_pdf`), a
+QPrinter (:func:`print_report`) or the printer of a print preview
+(:func:`preview_dialog`). Every output therefore shows the same pages.
+
+Everything is drawn as vectors in black and greys: text in an installed font
+(DejaVu Sans where there is one), the plots as painter paths whose lines
+differ by dash pattern and marker, not by colour, so a black-and-white copy
+reads like the original.
+
+The report computes no physics. Its numbers come from the
+:class:`~core.result.Result` and are shown with the column specifications of
+:mod:`core.tables` (headers, units, decimals) in the case's units.
+
+The package: :mod:`.typeset` (fonts, text, blocks, pagination),
+:mod:`.charts` (the plots), :mod:`.sections` (:class:`Report` and what it
+says) and :mod:`.output` (PDF, printing, preview).
+"""
+
+from __future__ import annotations
+
+from ..paper import PAPERS, default_paper
+from .output import (
+    ReportPreviewDialog,
+    make_printer,
+    pdf_bytes,
+    preview_dialog,
+    print_report,
+    write_pdf,
+)
+from .sections import Report
+from .typeset import BODY, MARGIN, fonts, page_layout, parse_runs, program_version, wrap
+
+__all__ = [
+    "BODY", "MARGIN", "PAPERS", "Report", "ReportPreviewDialog", "default_paper", "fonts",
+    "make_printer", "page_layout", "parse_runs", "pdf_bytes", "preview_dialog", "print_report",
+    "program_version", "wrap", "write_pdf",
+]
