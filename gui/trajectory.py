@@ -184,6 +184,9 @@ class TrajectoryPanel(QWidget):
             axis = plot.getAxis(name)
             axis.setPen(GREY)
             axis.setTextPen((60, 60, 60))
+            # The labels carry their units; with an automatic SI prefix every new
+            # range would lay the label out again.
+            axis.enableAutoSIPrefix(False)
         plot.setMinimumSize(160, 90)
         return plot
 
