@@ -42,6 +42,7 @@ from core.units import Quantity, unit_system
 from resources import resource
 
 from .autosave import Autosaver, default_folder
+from .busy import while_painting
 from .document import Document
 from .labels import SteadyLabel
 from .paper import PAPERS, default_paper
@@ -449,10 +450,12 @@ class MainWindow(QMainWindow):
         """Write the case and its results as a workbook (atomically)."""
         from core.workbook import write_workbook
 
-        result = self.document.result
+        case, result = self.document.case, self.document.result
         assert result is not None
         try:
-            write_workbook(self.document.case, result, path)
+            # A kept Monte Carlo run makes a workbook take seconds to write.
+            while_painting(self, f"Writing “{path.name}”…",
+                           lambda: write_workbook(case, result, path))
         except (OSError, CaseError, ValueError) as exc:
             self._error(f"“{path.name}” could not be written; the old file is unchanged", exc)
             return False

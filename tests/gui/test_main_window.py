@@ -6,8 +6,8 @@ from __future__ import annotations
 import json
 
 import pytest
-from PySide6.QtCore import QSettings
-from PySide6.QtWidgets import QMessageBox
+from PySide6.QtCore import QSettings, QTimer
+from PySide6.QtWidgets import QApplication, QMessageBox, QProgressDialog
 
 from core import edit, load_case
 from core.edit import set_field
@@ -327,3 +327,48 @@ def test_a_saved_run_comes_back_with_the_case(window, qtbot, tmp_path):
     legend = window.plots.legends["longitudinal"]
     assert "out of date" in legend.getLabel(window.plots.uncertainty_legend_samples[
         "longitudinal"]).text
+
+
+def test_a_slow_export_keeps_the_window_painting(window, tmp_path, monkeypatch):
+    """The workbook is written on a worker thread: timers and paints go on
+    meanwhile (the window input is held back until it is written), a note
+    appears after a moment, and the busy cursor goes when it is done."""
+    import time
+
+    import core.workbook
+    import gui.busy
+
+    real = core.workbook.write_workbook
+    seen: dict[str, object] = {}
+
+    def slow(case, result, path):
+        time.sleep(0.6)
+        return real(case, result, path)
+
+    def look() -> None:
+        notes = [w for w in QApplication.topLevelWidgets() if isinstance(w, QProgressDialog)]
+        seen["note"] = [n.labelText() for n in notes if n.isVisible()]
+        seen["ticked"] = True
+
+    monkeypatch.setattr(core.workbook, "write_workbook", slow)
+    QTimer.singleShot(gui.busy.NOTE_AFTER_MS + 100, look)
+    before = window.document.case
+    path = tmp_path / "slow.xlsx"
+    assert window.export_path(path)
+    assert path.exists()
+    assert seen.get("ticked")  # the event loop ran timers during the export
+    assert seen["note"] == ["Writing “slow.xlsx”…"]
+    assert window.document.case is before
+    assert QApplication.overrideCursor() is None
+
+
+def test_an_export_that_fails_on_the_worker_says_so(window, tmp_path, monkeypatch):
+    import core.workbook
+
+    def full(case, result, path):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(core.workbook, "write_workbook", full)
+    assert not window.export_path(tmp_path / "full.xlsx")
+    assert "could not be written" in window.last_error.text()
+    assert "No space left" in window.last_error.informativeText()
