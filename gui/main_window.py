@@ -347,7 +347,8 @@ class MainWindow(QMainWindow):
             if path.suffix.lower() == ".xlsx":
                 from core.workbook import read_workbook
 
-                case, notes = read_workbook(path)
+                case, notes = while_painting(self, f"Reading “{path.name}”…",
+                                             lambda: read_workbook(path))
             else:
                 case, notes = read_case(path)
         except CaseError as exc:
@@ -410,7 +411,8 @@ class MainWindow(QMainWindow):
         from core.workbook import read_templates, read_workbook
 
         try:
-            case, notes = read_workbook(path)
+            case, notes = while_painting(self, f"Reading “{path.name}”…",
+                                         lambda: read_workbook(path))
         except CaseError as whole:
             try:
                 templates, path_input, notes = read_templates(path,
