@@ -18,7 +18,7 @@ from PySide6.QtWidgets import QApplication, QProgressDialog, QWidget
 
 T = TypeVar("T")
 
-NOTE_AFTER_MS = 400
+NOTE_AFTER_MS = 1000
 """Work shorter than this [ms] shows no note, only the busy cursor."""
 
 

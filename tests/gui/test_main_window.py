@@ -342,7 +342,7 @@ def test_a_slow_export_keeps_the_window_painting(window, tmp_path, monkeypatch):
     seen: dict[str, object] = {}
 
     def slow(case, result, path):
-        time.sleep(0.6)
+        time.sleep(gui.busy.NOTE_AFTER_MS / 1000 + 0.4)
         return real(case, result, path)
 
     def look() -> None:
