@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QSignalBlocker, Qt
@@ -556,10 +556,13 @@ class ParametersPanel(QWidget):
         return [path for path, widget in self.fields.items() if widget.property("invalid")]
 
 
+_SHOWN_ELSEWHERE = ("templates", "uncertainty", "uncertainty_results")
+"""The case's fields the template table and the Uncertainty tab show."""
+
+
 def _panel_fields(case: Case) -> tuple[object, ...]:
-    """What of ``case`` the panel shows: all but its templates and its kept run."""
-    return (case.title, case.units, case.path_input, case.vehicle, case.occupant, case.slide,
-            case.rest)
+    """What of ``case`` the panel shows: every field but :data:`_SHOWN_ELSEWHERE`."""
+    return tuple(getattr(case, f.name) for f in fields(case) if f.name not in _SHOWN_ELSEWHERE)
 
 
 _SPECS: dict[str, NumberSpec] = {spec.path: spec for spec in NUMBERS}

@@ -132,9 +132,6 @@ class TemplateTableModel(QAbstractTableModel):
         """Each row's typed cells' texts, by (row, template, units, entry form, drafts)."""
         self._sums: tuple[object, tuple[object, ...], dict[int, list[Any]]] | None = None
         """The Σ row's cells: (the result, what else they depend on, the cells)."""
-        self._sums_of: object = None
-        self._table1_sums: dict[str, float] = {}
-        """Table 1's sums of the result ``_sums_of``."""
         self._collect_problems()
         self._shown = self._grid = self._build_grid()  # a new view reads them all
         document.case_changed.connect(self._on_case_changed)
@@ -430,9 +427,7 @@ class TemplateTableModel(QAbstractTableModel):
         result = self.document.result
         if result is None:
             return math.nan if key in ("dt", "ds") else None
-        if self._sums_of is not result:
-            self._sums_of, self._table1_sums = result, table1_sums(result.vehicle)
-        return self._table1_sums.get(key)
+        return table1_sums(result.vehicle).get(key)
 
     def _faded(self, row: int, col: Column) -> bool:
         """A derived number from a result older than the case."""
