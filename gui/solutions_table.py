@@ -173,10 +173,8 @@ class SolutionsModel(QStandardItemModel):
             # Column.header's "symbol (unit)" on two lines keeps the columns narrow.
             return column.header(self._system).replace(" (", "\n(", 1)
         if role == Qt.ItemDataRole.ToolTipRole:
-            if column is None:
-                return "solution number"
-            unit = column.unit(self._system)
-            return f"{column.name} ({unit})" if unit else column.name
+            unit = column.unit(self._system) if column is not None else ""
+            return f"{_tip(section)} ({unit})" if unit else _tip(section)
         return None
 
 
