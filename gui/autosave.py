@@ -14,8 +14,8 @@ from pathlib import Path
 
 from PySide6.QtCore import QObject, QStandardPaths, QTimer
 
-from otm.core import CaseError, save_case
-from otm.core.files.casefile import read_case_for_editing, write_atomic
+from otm.core import CaseDocument, CaseError, save_document
+from otm.core.files.casefile import read_document_for_editing, write_atomic
 
 from .document import Document
 
@@ -74,7 +74,7 @@ class Autosaver(QObject):
             return False
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            save_case(self.document.case, self.case_path)
+            save_document(self.document.record, self.case_path)
             meta = {"source": str(self.document.path) if self.document.path else None,
                     "saved_at": time.time()}
             write_atomic(self.meta_path, lambda f: f.write(json.dumps(meta)))
@@ -104,13 +104,14 @@ class Autosaver(QObject):
         return Recovery(case_path, source, saved_at)
 
     @staticmethod
-    def load(recovery: Recovery) -> tuple[object, list[str]] | None:
-        """The recovered case and its notes, or None if the copy is unreadable.
+    def load(recovery: Recovery) -> tuple[CaseDocument, list[str]] | None:
+        """The recovered case (with its kept run) and its notes, or None if the
+        copy is unreadable.
 
         Work saved with problems (a case half typed) is recovered with them.
         """
         try:
-            case, notes, _problems = read_case_for_editing(recovery.case_path)
+            record, notes, _problems = read_document_for_editing(recovery.case_path)
         except CaseError:
             return None
-        return case, notes
+        return record, notes

@@ -13,7 +13,6 @@ value outside its usual range (:mod:`otm.core.analysis.plausibility`) is a
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import os
 import sys
 import time
@@ -21,7 +20,16 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TextIO
 
-from otm.core import Case, CaseError, Result, read_case, save_case, solve, validate
+from otm.core import (
+    Case,
+    CaseDocument,
+    CaseError,
+    Result,
+    read_document,
+    save_document,
+    solve,
+    validate,
+)
 from otm.core.analysis.plausibility import check
 from otm.core.files.casefile import read_example
 
@@ -35,14 +43,22 @@ class UsageError(Exception):
 
 def load(path: str | None, example: bool) -> Case:
     """The case named on the command line (or the example), warnings on stderr."""
+    return load_document(path, example).case
+
+
+def load_document(path: str | None, example: bool) -> CaseDocument:
+    """The case named on the command line (or the example) and the Monte Carlo
+    run its file keeps, warnings on stderr."""
     if example == (path is not None):
         raise UsageError("give a case file or --example (one of the two)")
     if example:
         case, notes = read_example()
+        document = CaseDocument(case)
         source = "example"
     else:
         assert path is not None
-        case, notes = read_any(path)
+        document, notes = read_any(path)
+        case = document.case
         source = path
     for note in notes:
         print(f"otm: warning: {source}: {note}", file=sys.stderr)
@@ -54,7 +70,7 @@ def load(path: str | None, example: bool) -> Case:
             specs_of(case)
         except CaseError as exc:
             raise CaseError(exc.problems, source) from None
-    return case
+    return document
 
 
 def source_name(args: argparse.Namespace) -> str:
@@ -85,15 +101,15 @@ def describe_error(exc: CaseError) -> str:
     return "\n".join(lines)
 
 
-def read_any(path: str) -> tuple[Case, list[str]]:
-    """A case from a ``.otm`` file or an Excel workbook (by its suffix; an .ods or
-    .xls one is refused with the message to save it as .xlsx)."""
-    from otm.core.files.workbook import WORKBOOK_SUFFIXES, read_workbook
+def read_any(path: str) -> tuple[CaseDocument, list[str]]:
+    """A case and its kept run from a ``.otm`` file or an Excel workbook (by its
+    suffix; an .ods or .xls one is refused with the message to save it as .xlsx)."""
+    from otm.core.files.workbook import WORKBOOK_SUFFIXES, read_workbook_document
 
     suffix = Path(path).suffix.lower()
     if suffix in WORKBOOK_SUFFIXES and suffix != ".xlsx":
-        return read_workbook(path)
-    return read_case(path)
+        return read_workbook_document(path)
+    return read_document(path)
 
 
 def program_version() -> str:
@@ -266,7 +282,8 @@ def run_uncertainty(args: argparse.Namespace) -> int:
     from otm.core.files.uncertainty_text import cli_text
 
     out = check_output(args.keep, "--keep", (".otm", ".xlsx")) if args.keep else None
-    case = load(args.case, args.example)
+    document = load_document(args.case, args.example)
+    case = document.case
     warn_if_solvable(case, source_name(args))
     progress = ProgressLine()
     try:
@@ -275,8 +292,8 @@ def run_uncertainty(args: argparse.Namespace) -> int:
         progress.close()
     sys.stdout.write(cli_text(case, result, args.json))
     if out is not None:
-        kept = dataclasses.replace(case, uncertainty_results=result)
-        write_output(out, lambda: save_case(kept, out))
+        kept = document.with_run(result)
+        write_output(out, lambda: save_document(kept, out))
     return 0
 
 
@@ -285,33 +302,35 @@ def run_convert(args: argparse.Namespace) -> int:
     (or a sheet without OTM's Case sheet) the sheet's templates go into BASE (or the
     example), as File › Import Excel does."""
     out = check_output(args.output, "-o", (".otm", ".xlsx"))
-    case = _convert_input(args)
+    document = _convert_input(args)
+    case = document.case
     if out.suffix.lower() == ".xlsx":
         from otm.core.files.workbook import write_workbook
 
         result = solve(case)
         warn_implausible(result, source_name(args))
-        write_output(out, lambda: write_workbook(case, result, out))
+        write_output(out, lambda: write_workbook(case, result, out, document.kept_run))
     else:
         warn_if_solvable(case, source_name(args))
-        write_output(out, lambda: save_case(case, out))
+        write_output(out, lambda: save_document(document, out))
     return 0
 
 
-def _convert_input(args: argparse.Namespace) -> Case:
-    """The case ``otm convert`` writes, its notes and warnings on stderr."""
+def _convert_input(args: argparse.Namespace) -> CaseDocument:
+    """The case ``otm convert`` writes (with the run its file keeps), its notes and
+    warnings on stderr."""
     from otm.core.files.workbook import WORKBOOK_SUFFIXES, import_templates
 
     sheet = args.case
     if args.base is None and (args.example or sheet is None or
                               Path(sheet).suffix.lower() not in WORKBOOK_SUFFIXES):
-        return load(sheet, args.example)
+        return load_document(sheet, args.example)
     if sheet is None or args.example:
         raise UsageError("--case BASE takes the templates of a workbook: give the workbook "
                          "as CASE, not --example")
     if args.base is None:
         try:
-            return load(sheet, False)
+            return load_document(sheet, False)
         except CaseError as exc:
             if not any("case parameters are missing" in p.message for p in exc.problems):
                 raise
@@ -323,20 +342,22 @@ def _convert_input(args: argparse.Namespace) -> Case:
         print(f"otm: warning: {sheet}: {note}", file=sys.stderr)
     print(f"otm: {sheet}: the templates are the sheet's; the vehicle, occupant, slide and "
           f"point of rest are those of {source}", file=sys.stderr)
-    return case
+    return CaseDocument(case)
 
 
 def run_report(args: argparse.Namespace) -> int:
     """``otm report``: the printed report as PDF (Qt, but no window)."""
     out = check_output(args.output, "-o", (".pdf",))
-    case = load(args.case, args.example)
+    document = load_document(args.case, args.example)
+    case = document.case
     result = solve(case)  # a case that cannot be solved is a user error before any Qt starts
     warn_implausible(result, source_name(args))
     from otm.gui.paper import paper_for_units
     from otm.gui.report import write_pdf
 
     paper = args.paper or paper_for_units(case.units)
-    write_output(out, lambda: write_pdf(case, out, paper=paper, result=result))
+    write_output(out, lambda: write_pdf(case, out, paper=paper, result=result,
+                                        kept_run=document.kept_run))
     return 0
 
 

@@ -1,4 +1,5 @@
-"""The open case: its value, its file, its undo history and its last result.
+"""The open case: its value, the Monte Carlo run kept with it, its file, its
+undo history and its last result.
 
 Every change of the case goes through :meth:`Document.edit`, which pushes an
 undoable :class:`CaseChange` on the undo stack; undo and redo put the earlier
@@ -16,7 +17,6 @@ keeps the file's message until it is changed.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from collections.abc import Callable, Mapping
@@ -25,7 +25,7 @@ from pathlib import Path
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
-from otm.core import Case, Problem, Result, validate
+from otm.core import Case, CaseDocument, Problem, Result, validate
 from otm.core.analysis.uncertainty import UncertaintyResult
 from otm.core.model.edit import get_field, set_field
 
@@ -49,7 +49,8 @@ def moved_drafts(drafts: Drafts, new_row: Callable[[int], int | None]) -> dict[D
 
 
 class CaseChange(QUndoCommand):
-    """Replace the document's case by another; undo puts the old one back.
+    """Replace the document's case (or the run kept with it) by another; undo
+    puts the old one back.
 
     Successive edits of the same field merge into one step when ``merge_key``
     is given and they follow each other within ``MERGE_WINDOW`` seconds (a spin
@@ -62,8 +63,8 @@ class CaseChange(QUndoCommand):
     clock: Callable[[], float] = staticmethod(time.monotonic)
     """The clock [s] the merge window is measured by (the tests give a fake one)."""
 
-    def __init__(self, document: Document, before: Case, after: Case, text: str,
-                 merge_key: str | None = None, before_drafts: Drafts | None = None,
+    def __init__(self, document: Document, before: CaseDocument, after: CaseDocument,
+                 text: str, merge_key: str | None = None, before_drafts: Drafts | None = None,
                  after_drafts: Drafts | None = None) -> None:
         super().__init__(text)
         self.document = document
@@ -88,17 +89,17 @@ class CaseChange(QUndoCommand):
         return True
 
     def redo(self) -> None:
-        self.document._set_case(self.after, self.after_drafts)
+        self.document._set_record(self.after, self.after_drafts)
 
     def undo(self) -> None:
-        self.document._set_case(self.before, self.before_drafts)
+        self.document._set_record(self.before, self.before_drafts)
 
 
 class Document(QObject):
     """One open case and everything that follows from it.
 
-    Signals: ``case_changed(Case)`` after every change of the case or its
-    drafts; ``result_changed(Result)`` when a new result is ready;
+    Signals: ``case_changed(Case)`` after every change of the case, its
+    drafts or the run kept with it; ``result_changed(Result)`` when a new result is ready;
     ``problems_changed`` when the list of problems (drafts and validation)
     changes; ``path_changed`` when the file name changes; ``busy_changed(bool)``
     when a solve starts to take longer than the edit waits for it, and when it
@@ -116,10 +117,12 @@ class Document(QObject):
     refreshed = Signal()
 
     def __init__(self, case: Case, path: Path | None = None,
-                 parent: QObject | None = None, problems: list[Problem] | None = None) -> None:
+                 parent: QObject | None = None, problems: list[Problem] | None = None,
+                 kept_run: UncertaintyResult | None = None) -> None:
         super().__init__(parent)
         self._case = case
-        self._saved = case  # the case as last read or written
+        self._kept_run = kept_run
+        self._saved = CaseDocument(case, kept_run)  # as last read or written
         self._path = path
         self._drafts: dict[DraftKey, str] = {}
         self._read: tuple[Case, list[Problem]] | None = (case, list(problems)) \
@@ -139,6 +142,16 @@ class Document(QObject):
     def case(self) -> Case:
         """The case as edited (it may have problems)."""
         return self._case
+
+    @property
+    def kept_run(self) -> UncertaintyResult | None:
+        """The Monte Carlo run kept with the case (None: none), maybe out of date."""
+        return self._kept_run
+
+    @property
+    def record(self) -> CaseDocument:
+        """The case and its kept run, as a file holds them."""
+        return CaseDocument(self._case, self._kept_run)
 
     @property
     def result(self) -> Result | None:
@@ -179,39 +192,44 @@ class Document(QObject):
             drafts = {k: v for k, v in self._drafts.items() if k[0] < len(after.templates)}
         if after == self._case and dict(drafts) == self._drafts:
             return
-        self.undo_stack.push(CaseChange(self, self._case, after, text, merge_key,
-                                        self._drafts, drafts))
+        self.undo_stack.push(CaseChange(self, self.record, self.record.with_case(after), text,
+                                        merge_key, self._drafts, drafts))
 
     def keep_run(self, run: UncertaintyResult) -> None:
         """Keep a finished Monte Carlo run with the case, as one undoable step.
 
-        The run is not an input (the case stays equal to itself), but it is
-        saved with the case, so keeping it marks the document modified.
+        The run is not an input (the case stays as it is), but it is saved
+        with the case, so keeping it marks the document modified.
         """
-        after = dataclasses.replace(self._case, uncertainty_results=run)
-        self.undo_stack.push(CaseChange(self, self._case, after, "Monte Carlo run",
-                                        before_drafts=self._drafts, after_drafts=self._drafts))
+        self.undo_stack.push(CaseChange(self, self.record, self.record.with_run(run),
+                                        "Monte Carlo run", before_drafts=self._drafts,
+                                        after_drafts=self._drafts))
 
     def replace_case(self, case: Case, path: Path | None,
-                     problems: list[Problem] | None = None) -> None:
-        """Load another case (File › Open/New): a fresh history, clean.
+                     problems: list[Problem] | None = None,
+                     kept_run: UncertaintyResult | None = None) -> None:
+        """Load another case (File › Open/New), with the run its file keeps: a
+        fresh history, clean.
 
         ``problems``: those of a file that holds some, listed as the file has
-        them (see :func:`otm.core.files.casefile.read_case_for_editing`).
+        them (see :func:`otm.core.files.casefile.read_document_for_editing`).
         """
         self.undo_stack.clear()
         self._path = path
         self._read = (case, list(problems)) if problems else None
-        self._saved = case
-        self._set_case(case, {})
+        self._saved = CaseDocument(case, kept_run)
+        self._set_record(self._saved, {})
         self.undo_stack.setClean()
         self.path_changed.emit(path)
 
-    def _set_case(self, case: Case, drafts: Drafts) -> None:
+    def _set_record(self, record: CaseDocument, drafts: Drafts) -> None:
+        only_run = record.case is self._case and dict(drafts) == self._drafts
         self._drafts = dict(drafts)
-        self._case = case
-        self.case_changed.emit(case)
-        self._refresh()
+        self._kept_run = record.kept_run
+        self._case = record.case
+        self.case_changed.emit(record.case)
+        if not only_run:  # the same case and drafts have the same problems and result
+            self._refresh()
 
     # Drafts --------------------------------------------------------------
     def set_draft(self, row: int, field: str, text: str) -> None:
@@ -238,7 +256,7 @@ class Document(QObject):
     def set_path(self, path: Path) -> None:
         """Record a save under a new name and mark the history clean."""
         self._path = path
-        self._saved = self._case
+        self._saved = self.record
         self.undo_stack.setClean()
         self.path_changed.emit(path)
 
@@ -251,10 +269,10 @@ class Document(QObject):
             return False
         if self._drafts:  # typed text that is no number: closing would lose it
             return True
-        saved = self._saved
-        if stack.cleanIndex() < 0 or saved.uncertainty_results is not \
-                self._case.uncertainty_results:
+        record = self._saved
+        if stack.cleanIndex() < 0 or record.kept_run is not self._kept_run:
             return True
+        saved = record.case
         if self._case.units == saved.units:
             return self._case != saved
         try:  # the uncertainty block is kept in the case's units: shown in the file's

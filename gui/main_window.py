@@ -34,9 +34,10 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from otm.core import Case, CaseError, Problem, Result, save_case, solve
+from otm.core import Case, CaseError, Problem, Result, save_document, solve
 from otm.core.analysis.plausibility import check
-from otm.core.files.casefile import read_case_for_editing, read_example
+from otm.core.analysis.run_result import UncertaintyResult
+from otm.core.files.casefile import read_document_for_editing, read_example
 from otm.core.files.tables import format_number
 from otm.core.model.edit import new_case
 from otm.core.model.units import Quantity, unit_system
@@ -261,7 +262,7 @@ class MainWindow(QMainWindow):
     def _on_case_changed_for_uncertainty(self, case: Case) -> None:
         """The case's kept Monte Carlo run as bands on the plots; after an
         edit of the inputs they stay, marked out of date."""
-        run = case.uncertainty_results
+        run = self.document.kept_run
         shown = (run, self.uncertainty.out_of_date)
         if shown != self._bands_shown:
             self._bands_shown = shown
@@ -352,10 +353,12 @@ class MainWindow(QMainWindow):
         return answer == QMessageBox.StandardButton.Discard
 
     def load(self, case: Case, path: Path | None,
-             problems: list[Problem] | None = None) -> None:
-        """Show another case (a fresh undo history); ``problems``: a file's own."""
+             problems: list[Problem] | None = None,
+             kept_run: UncertaintyResult | None = None) -> None:
+        """Show another case (a fresh undo history); ``problems``: a file's own;
+        ``kept_run``: the Monte Carlo run its file keeps."""
         self.selection.clear()
-        self.document.replace_case(case, path, problems)
+        self.document.replace_case(case, path, problems, kept_run)
         self._select_first_solution()
 
     def new_file(self) -> None:
@@ -387,19 +390,20 @@ class MainWindow(QMainWindow):
         problems: list[Problem] = []
         try:
             if path.suffix.lower() in WORKBOOK_SUFFIXES:  # .ods, .xls: "save it as .xlsx"
-                from otm.core.files.workbook import read_workbook
+                from otm.core.files.workbook import read_workbook_document
 
-                case, notes = while_painting(self, f"Reading “{path.name}”…",
-                                             lambda: read_workbook(path))
+                record, notes = while_painting(self, f"Reading “{path.name}”…",
+                                               lambda: read_workbook_document(path))
             else:
-                case, notes, problems = read_case_for_editing(path)
+                record, notes, problems = read_document_for_editing(path)
         except CaseError as exc:
             self._error(f"“{path.name}” cannot be opened", exc)
             return False
         except OSError as exc:
             self._error(f"“{path.name}” cannot be opened", exc)
             return False
-        self.load(case, path if path.suffix.lower() == ".otm" else None, problems)
+        self.load(record.case, path if path.suffix.lower() == ".otm" else None, problems,
+                  record.kept_run)
         self.add_recent(path)
         if path.suffix.lower() == ".xlsx":
             notes = [*notes, *self._warning_notes()]
@@ -546,7 +550,8 @@ class MainWindow(QMainWindow):
         QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
         try:
             dialog = preview_dialog(self.document.case, self, paper=self.paper(),
-                                    result=self.document.result)
+                                    result=self.document.result,
+                                    kept_run=self.document.kept_run)
             height = max(600, self.height() - 40)
             dialog.resize(max(760, min(self.width() - 40, int(height * 0.9))), height)
             dialog.open()
@@ -564,7 +569,8 @@ class MainWindow(QMainWindow):
         printer = make_printer(self.paper())
         dialog = QPrintDialog(printer, self)
         if dialog.exec() == QDialog.DialogCode.Accepted:
-            print_report(Report(self.document.case, result=self.document.result), printer)
+            print_report(Report(self.document.case, result=self.document.result,
+                                kept_run=self.document.kept_run), printer)
 
     def export_pdf(self) -> None:
         if not self._can_report("export a report"):
@@ -582,7 +588,7 @@ class MainWindow(QMainWindow):
 
         try:
             write_pdf(self.document.case, path, paper=paper or self.paper(),
-                      result=self.document.result)
+                      result=self.document.result, kept_run=self.document.kept_run)
         except (OSError, ValueError) as exc:
             self._error(f"“{path.name}” could not be written", exc)
             return False
@@ -650,7 +656,7 @@ class MainWindow(QMainWindow):
 
     def _write(self, path: Path) -> bool:
         try:
-            save_case(self.document.case, path)
+            save_document(self.document.record, path)
         except (OSError, CaseError) as exc:
             self._error(f"“{path.name}” could not be saved; the old file is unchanged", exc)
             return False
@@ -717,9 +723,8 @@ class MainWindow(QMainWindow):
         if loaded is None:
             self.autosaver.discard()
             return False
-        case, _ = loaded
-        assert isinstance(case, Case)
-        self.load(case, recovery.source)
+        record, _ = loaded
+        self.load(record.case, recovery.source, kept_run=record.kept_run)
         self.document.undo_stack.resetClean()  # recovered work is not saved yet
         self._update_title()
         return True

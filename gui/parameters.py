@@ -595,7 +595,7 @@ class ParametersPanel(QWidget):
         return [path for path, widget in self.fields.items() if widget.property("warned")]
 
 
-_SHOWN_ELSEWHERE = ("templates", "uncertainty", "uncertainty_results")
+_SHOWN_ELSEWHERE = ("templates", "uncertainty")
 """The case's fields the template table and the Uncertainty tab show."""
 
 

@@ -148,7 +148,7 @@ class UncertaintyPanel(QWidget):
         self.document = document
         self.selection = selection
         self._shown_run: UncertaintyResult | None = None
-        self._currency: tuple[Case | None, bool] = (None, True)
+        self._currency: tuple[Case | None, UncertaintyResult | None, bool] = (None, None, True)
         self.state = "idle"
         """"idle", "running", "cancelling", "cancelled", "done" or "failed"."""
         self._run_id = 0
@@ -501,7 +501,7 @@ class UncertaintyPanel(QWidget):
             self._fill_table()
         self._show_problems()
         self._update_buttons()
-        if case.uncertainty_results is not self._shown_run:
+        if self.document.kept_run is not self._shown_run:
             self._show_result()
         else:
             self._update_out_of_date()
@@ -770,7 +770,7 @@ class UncertaintyPanel(QWidget):
     @property
     def last_result(self) -> UncertaintyResult | None:
         """The Monte Carlo run the case keeps (None before the first run)."""
-        return self.document.case.uncertainty_results
+        return self.document.kept_run
 
     def _update_out_of_date(self) -> None:
         self.out_of_date_mark.setVisible(self.out_of_date)
@@ -778,12 +778,13 @@ class UncertaintyPanel(QWidget):
     @property
     def out_of_date(self) -> bool:
         """True when the case keeps a run made on other inputs than it has now."""
-        case = self.document.case
-        if case.uncertainty_results is None:
+        case, run = self.document.case, self.document.kept_run
+        if run is None:
             return False
-        if self._currency[0] is not case:  # one digest per case, not one per asker
-            self._currency = (case, is_current(case))
-        return not self._currency[1]
+        if self._currency[0] is not case or self._currency[1] is not run:
+            # one digest per case and run, not one per asker
+            self._currency = (case, run, is_current(run, case))
+        return not self._currency[2]
 
     def _show_result(self) -> None:
         result = self._shown_run = self.last_result

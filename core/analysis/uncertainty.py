@@ -68,7 +68,6 @@ import numpy as np
 from ..model import limits
 from ..model.case import Case, CaseError, Problem, check
 from ..model.case_dict import inputs_digest
-from ..model.kept_run import Cluster, FloatArray, IntArray, Percentiles, UncertaintyResult
 from ..model.result import Band, Candidate, Result, Solution
 from ..model.solutions import MAX_STEP, solve
 from ..model.uncertainty_block import (
@@ -87,6 +86,7 @@ from .batch import (
     draw_problems,
     solve_batch,
 )
+from .run_result import Cluster, FloatArray, IntArray, Percentiles, UncertaintyResult
 
 EXAMPLE_UNCERTAINTY: Final[dict[str, dict[str, Any]]] = {
     # Drag factor: the reconstruction's μ = 0.5 is a fitted average over a

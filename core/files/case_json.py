@@ -10,7 +10,6 @@ flushed to disk, then renamed over it, so a failed save leaves the old file.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import json
 import math
@@ -42,6 +41,7 @@ from ..model.case import (
 from ..model.case_dict import FORMAT, VERSION, case_to_dict
 from ..model.units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
 from . import saved_run
+from .document import CaseDocument
 
 MAX_FILE_BYTES = 20 * 1024 * 1024
 
@@ -167,19 +167,33 @@ def _jsonable(value: object) -> bool:
 
 
 class UnsolvableCaseError(CaseError):
-    """A case file that was read but holds problems: ``case`` is the case as far
-    as the file gives it (NaN where a number is missing or unusable, the default
-    where a choice is), ``notes`` the warnings about it."""
+    """A case file that was read but holds problems: ``document`` holds the case
+    as far as the file gives it (NaN where a number is missing or unusable, the
+    default where a choice is) and the run it keeps, ``notes`` the warnings about it."""
 
-    def __init__(self, problems: list[Problem], source: str | None, case: Case,
-                 notes: list[str]) -> None:
+    def __init__(self, problems: list[Problem], source: str | None,
+                 document: CaseDocument, notes: list[str]) -> None:
         super().__init__(problems, source)
-        self.case = case
+        self.document = document
         self.notes = notes
+
+    @property
+    def case(self) -> Case:
+        """The case as far as the file gives it."""
+        return self.document.case
 
 
 def case_from_dict(data: object, source: str | None = None) -> tuple[Case, list[str]]:
-    """A case and its warnings from parsed JSON; raises CaseError with every problem."""
+    """A case and its warnings from parsed JSON; raises CaseError with every problem.
+    A kept Monte Carlo run is read and left out (:func:`document_from_dict` keeps it)."""
+    document, warnings = document_from_dict(data, source)
+    return document.case, warnings
+
+
+def document_from_dict(data: object,
+                       source: str | None = None) -> tuple[CaseDocument, list[str]]:
+    """A case file's document (the case and its kept run) and the warnings about it,
+    from parsed JSON; raises CaseError with every problem of the case."""
     if not isinstance(data, dict):
         raise CaseError([Problem("file", f"must hold one JSON object, not {_kind(data)}")], source)
     early = _Reader(unit_system("us"))
@@ -254,16 +268,17 @@ def case_from_dict(data: object, source: str | None = None) -> tuple[Case, list[
             r.warnings.append(f"{saved_run.FIELD}.{exc}; the saved Monte Carlo run is left out")
     case = Case(vehicle=vehicle, templates=tuple(templates), occupant=occupant, slide=slide,
                 rest=rest, title=title, units=str(units), path_input=path_input,
-                uncertainty=uncertainty, uncertainty_results=run)
+                uncertainty=uncertainty)
+    document = CaseDocument(case, run)
     # Every problem at once: the model's checks too, except where a value
     # only stands in for one already reported (a missing field is not also NaN).
     offsets = "lateral" in occ or "height" in occ
     r.problems.extend(_as_given(p, offsets) for p in validate(case) if not r.covers(p.where))
     if r.problems and readable:
-        raise UnsolvableCaseError(r.problems, source, case, r.warnings)
+        raise UnsolvableCaseError(r.problems, source, document, r.warnings)
     if r.problems:
         raise CaseError(r.problems, source)
-    return case, r.warnings
+    return document, r.warnings
 
 
 def _as_given(problem: Problem, offsets: bool) -> Problem:
@@ -338,6 +353,12 @@ def _occupant(r: _Reader, occ: dict[str, Any]) -> Occupant:
 
 def parse_case(text: str, source: str | None = None) -> tuple[Case, list[str]]:
     """A case and its warnings from the text of a ``.otm`` file."""
+    document, warnings = parse_document(text, source)
+    return document.case, warnings
+
+
+def parse_document(text: str, source: str | None = None) -> tuple[CaseDocument, list[str]]:
+    """The document (case and kept run) and its warnings from the text of a ``.otm`` file."""
     try:
         # NaN and Infinity are read as floats so that the field holding them is named.
         data = json.loads(text, parse_constant=float)
@@ -349,7 +370,7 @@ def parse_case(text: str, source: str | None = None) -> tuple[Case, list[str]]:
     except RecursionError:
         raise CaseError([Problem("file", "is nested too deeply to be a case file")],
                         source) from None
-    return case_from_dict(data, source)
+    return document_from_dict(data, source)
 
 
 def _holds_nonfinite(value: object) -> bool:
@@ -405,8 +426,14 @@ def _read_bounded(p: Path, source: str) -> bytes:
 
 
 def format_case(case: Case) -> str:
+    """The text of a ``.otm`` file holding ``case`` alone (no kept run)."""
+    return format_document(CaseDocument(case))
+
+
+def format_document(document: CaseDocument) -> str:
     """The text of a ``.otm`` file: indented JSON, one template per line,
     and the kept Monte Carlo run (if any) last, in :func:`saved_run.format_run`'s form."""
+    case = document.case
     data = case_to_dict(case)
     rows = data.pop("templates")
     body = json.dumps(data, indent=2, ensure_ascii=False)
@@ -415,8 +442,8 @@ def format_case(case: Case) -> str:
     # Put the templates back after path_input, where a reader expects them.
     marker = f'"path_input": {json.dumps(data["path_input"])},'
     text = body.replace(marker, f"{marker}\n  {block},", 1)
-    if case.uncertainty_results is not None:
-        run = saved_run.format_run(saved_run.run_to_dict(case.uncertainty_results))
+    if document.kept_run is not None:
+        run = saved_run.format_run(saved_run.run_to_dict(document.kept_run))
         text = f'{text.removesuffix("}").rstrip()},\n  "{saved_run.FIELD}": {run}\n}}'
     return text + "\n"
 
@@ -558,7 +585,7 @@ def canonical_inputs(case: Case) -> str:
             return [canonical(v) for v in value]
         return value
 
-    data = canonical(case_to_dict(dataclasses.replace(case, uncertainty_results=None)))
+    data = canonical(case_to_dict(case))
     return json.dumps(data, sort_keys=True, ensure_ascii=False, separators=(",", ":"))
 
 

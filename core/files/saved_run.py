@@ -1,4 +1,4 @@
-"""A Monte Carlo run kept with its case: the ``uncertainty_results`` field.
+"""A Monte Carlo run kept with its case: the case file's ``uncertainty_results`` field.
 
 A case file (and an OTM workbook) may carry the last run of the case's
 uncertainty block, so that a saved case shows, and reports, the run its
@@ -24,7 +24,8 @@ has an empty ``values`` mapping. The seed and the case reproduce them.
 
 A run belongs to the inputs it was made on, not to the case object: it is
 *current* when ``inputs_sha256`` equals :func:`inputs_digest` of the case
-it is kept with; an edited case keeps its run, marked out of date.
+it is kept with (:class:`otm.core.files.document.CaseDocument` holds the
+two); an edited case keeps its run, marked out of date.
 """
 
 from __future__ import annotations
@@ -36,10 +37,10 @@ from typing import Any, Final
 
 import numpy as np
 
+from ..analysis.run_result import Cluster, Percentiles, UncertaintyResult
 from ..analysis.uncertainty import STATISTICS, cluster_to_json
 from ..model.case import Case
 from ..model.case_dict import inputs_digest
-from ..model.kept_run import Cluster, Percentiles, UncertaintyResult
 
 FIELD: Final = "uncertainty_results"
 """The case file's key of the record."""
@@ -52,9 +53,8 @@ class RecordError(ValueError):
 
 
 # The inputs a run was made on ------------------------------------------------------
-def is_current(case: Case) -> bool:
-    """True when ``case`` keeps a run made on its inputs as they are now."""
-    run = case.uncertainty_results
+def is_current(run: UncertaintyResult | None, case: Case) -> bool:
+    """True when ``run`` was made on the inputs of ``case`` as they are now."""
     return run is not None and run.inputs == inputs_digest(case)
 
 

@@ -65,7 +65,13 @@ from .workbook_open import (
     MAX_SHEET_ROWS,
     MAX_UNPACKED_BYTES,
 )
-from .workbook_read import WORKBOOK_SUFFIXES, import_templates, read_templates, read_workbook
+from .workbook_read import (
+    WORKBOOK_SUFFIXES,
+    import_templates,
+    read_templates,
+    read_workbook,
+    read_workbook_document,
+)
 from .workbook_write import (
     MAX_CURVE_ROWS,
     curve_samples,
@@ -80,4 +86,5 @@ __all__ = ["HEADER_ROW", "HEADER_SCAN_ROWS", "MAX_CELL_STYLES", "MAX_COLUMNS",
            "SHEET_CASE", "SHEET_CURVES", "SHEET_ROWS", "SHEET_SOLUTIONS", "SHEET_TEMPLATES",
            "WORKBOOK_SUFFIXES", "case_items", "curve_samples", "import_templates",
            "input_format", "number_format", "program_version", "read_templates",
-           "read_workbook", "save_workbook", "workbook_bytes", "write_workbook"]
+           "read_workbook", "read_workbook_document", "save_workbook", "workbook_bytes",
+           "write_workbook"]

@@ -37,6 +37,7 @@ from ..model.edit import with_path_input
 from ..model.units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
 from ..model.vehicle import trip_speed
 from .case_json import case_from_dict
+from .document import CaseDocument
 from .saved_run import RecordError
 from .workbook_layout import (
     _KNOWN_KEYS,
@@ -640,7 +641,15 @@ def _param_value(key: str, cell: _Cell, where: str, unit: str, system: UnitSyste
 
 
 def read_workbook(path: str | os.PathLike[str]) -> tuple[Case, list[str]]:
-    """A case and notes about it from a workbook OTM wrote (or one laid out like it).
+    """A case and notes about it from a workbook OTM wrote (or one laid out like it);
+    :func:`read_workbook_document` also gives the Monte Carlo run it keeps."""
+    document, notes = read_workbook_document(path)
+    return document.case, notes
+
+
+def read_workbook_document(path: str | os.PathLike[str]) -> tuple[CaseDocument, list[str]]:
+    """The document (case and kept run) and notes about it from a workbook OTM
+    wrote (or one laid out like it).
 
     The case parameters come from the Case sheet's Key and Value columns (in
     the case's units, or the unit its Unit column gives), the templates from
@@ -656,7 +665,7 @@ def read_workbook(path: str | os.PathLike[str]) -> tuple[Case, list[str]]:
         book.close()
 
 
-def _read_case_book(book: _Book, source: str) -> tuple[Case, list[str]]:
+def _read_case_book(book: _Book, source: str) -> tuple[CaseDocument, list[str]]:
     case_sheet = book.find(SHEET_CASE)
     if case_sheet is None:
         raise CaseError([_no_case_sheet(book)], source)
@@ -698,6 +707,7 @@ def _read_case_book(book: _Book, source: str) -> tuple[Case, list[str]]:
     notes = [_note_at_cell(w, params) for w in warns] + params.notes
     if table is not None:
         notes += table.notes
+    run = None
     run_sheet = book.find(SHEET_RUN)
     if run_sheet is not None:
         solutions = book.find(SHEET_RUN_SOLUTIONS)
@@ -709,9 +719,7 @@ def _read_case_book(book: _Book, source: str) -> tuple[Case, list[str]]:
         except (RecordError, CaseError) as exc:
             detail = exc.describe() if isinstance(exc, CaseError) else str(exc)
             notes.append(f"{detail}; the saved Monte Carlo run is left out")
-        else:
-            case = dataclasses.replace(case, uncertainty_results=run)
-    return case, notes
+    return CaseDocument(case, run), notes
 
 
 def _reading_order(p: Problem) -> tuple[int, int, int]:

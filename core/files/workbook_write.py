@@ -22,6 +22,7 @@ from openpyxl.styles import Border, Font, PatternFill, Side
 from openpyxl.utils import get_column_letter
 from openpyxl.worksheet.datavalidation import DataValidation
 
+from ..analysis.run_result import UncertaintyResult
 from ..model.case import Case, CaseError, Problem
 from ..model.case_dict import case_to_dict
 from ..model.result import Result
@@ -64,8 +65,10 @@ _TOP_RULE = Border(top=Side(style="thin"))
 # -- writing ---------------------------------------------------------------------------
 
 
-def write_workbook(case: Case, result: Result, path: str | os.PathLike[str]) -> None:
-    """Write ``case`` and its solved ``result`` to the workbook ``path``, atomically.
+def write_workbook(case: Case, result: Result, path: str | os.PathLike[str],
+                   kept_run: UncertaintyResult | None = None) -> None:
+    """Write ``case``, its solved ``result`` and the Monte Carlo run kept with it
+    (if any) to the workbook ``path``, atomically.
 
     The file is built in memory and then written through
     :func:`otm.core.files.casefile.write_atomic`: an interrupted save leaves the old
@@ -73,12 +76,14 @@ def write_workbook(case: Case, result: Result, path: str | os.PathLike[str]) -> 
     """
     if result.case != case:
         raise ValueError("write_workbook: the result is not the result of this case")
-    data = workbook_bytes(case, result)
+    data = workbook_bytes(case, result, kept_run=kept_run)
     write_atomic(path, lambda handle: handle.write(data), binary=True)
 
 
-def save_workbook(case: Case, path: str | os.PathLike[str]) -> None:
-    """Solve ``case`` and write it to the workbook ``path`` (``save_case`` for .xlsx).
+def save_workbook(case: Case, path: str | os.PathLike[str],
+                  kept_run: UncertaintyResult | None = None) -> None:
+    """Solve ``case`` and write it to the workbook ``path`` (``save_case`` for .xlsx),
+    with the Monte Carlo run kept with it, if any.
 
     A case that cannot be solved is still saved: the Case and Templates
     sheets hold its inputs, the derived columns and sheets stay empty and
@@ -89,13 +94,14 @@ def save_workbook(case: Case, path: str | os.PathLike[str]) -> None:
         unsolved: list[Problem] = []
     except CaseError as exc:
         result, unsolved = None, exc.problems
-    data = workbook_bytes(case, result, unsolved)
+    data = workbook_bytes(case, result, unsolved, kept_run)
     write_atomic(path, lambda handle: handle.write(data), binary=True)
 
 
-def workbook_bytes(case: Case, result: Result | None,
-                   unsolved: Sequence[Problem] = ()) -> bytes:
-    """The ``.xlsx`` file of ``case`` (and ``result``, if it was solved) as bytes.
+def workbook_bytes(case: Case, result: Result | None, unsolved: Sequence[Problem] = (),
+                   kept_run: UncertaintyResult | None = None) -> bytes:
+    """The ``.xlsx`` file of ``case`` (and ``result``, if it was solved, and the
+    Monte Carlo run kept with it) as bytes.
 
     Raises CaseError for a case of more than :data:`MAX_ROWS` templates, which a
     workbook OTM reads cannot hold.
@@ -104,15 +110,16 @@ def workbook_bytes(case: Case, result: Result | None,
         raise CaseError([Problem("templates", f"{len(case.templates):,} templates; a workbook "
                                  f"holds at most {MAX_ROWS:,} (OTM would refuse to read it "
                                  "back): save the case as .otm")])
-    return _Writer(case, result, unsolved).build()
+    return _Writer(case, result, unsolved, kept_run).build()
 
 
 class _Writer:
     """Builds the four sheets of one workbook."""
 
-    def __init__(self, case: Case, result: Result | None,
-                 unsolved: Sequence[Problem]) -> None:
+    def __init__(self, case: Case, result: Result | None, unsolved: Sequence[Problem],
+                 kept_run: UncertaintyResult | None = None) -> None:
         self.case = case
+        self.kept_run = kept_run
         self.result = result
         self.unsolved = list(unsolved)
         self.system = unit_system(case.units if case.units in UNIT_NAMES else "us")
@@ -128,7 +135,7 @@ class _Writer:
         self._templates_sheet(book.create_sheet(SHEET_TEMPLATES))
         self._solutions_sheet(book.create_sheet(SHEET_SOLUTIONS))
         self._curves_sheet(book.create_sheet(SHEET_CURVES))
-        run = self.case.uncertainty_results
+        run = self.kept_run
         if run is not None:
             write_run_sheets(self, run, book.create_sheet(SHEET_RUN),
                              book.create_sheet(SHEET_RUN_SOLUTIONS), HEADER_ROW)

@@ -16,7 +16,6 @@ from typing import Any, Literal
 import numpy as np
 
 from . import limits
-from .kept_run import UncertaintyResult
 from .units import UNIT_NAMES, US, Quantity, UnitSystem, tidy, unit_system
 
 PathModel = Literal["interpolated", "polyline"]
@@ -180,9 +179,9 @@ class Case:
 
     ``units`` is how the case is shown and written ("us" or "si"); it does
     not change any value. ``uncertainty`` is the case file's optional block,
-    kept as read (in the case's units). ``uncertainty_results`` is the last
-    Monte Carlo run kept with the case (:mod:`otm.core.files.saved_run`); it is not an
-    input: two cases that differ only in it are equal, and solving ignores it.
+    kept as read (in the case's units). A Monte Carlo run kept with the case
+    is no input and not part of it: a case file holds both in a
+    :class:`otm.core.files.document.CaseDocument`.
     """
 
     vehicle: Vehicle
@@ -194,8 +193,6 @@ class Case:
     units: str = "us"
     path_input: str = "ds_y"
     uncertainty: dict[str, Any] | None = field(default=None, compare=True)
-    uncertainty_results: UncertaintyResult | None = field(default=None, compare=False,
-                                                          repr=False)
 
 
 def _show(system: UnitSystem, value: float, quantity: Quantity) -> str:

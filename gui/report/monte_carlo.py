@@ -41,8 +41,8 @@ def uncertainty_section(report: Report) -> list[Block]:
     head: list[Block] = [PageBreak(), Anchor("uncertainty"),
                          heading("How sure: Monte Carlo over the uncertain inputs",
                                  before=0.0)]
-    kept = case.uncertainty_results
-    if kept is not None and is_current(case):
+    kept = report.kept_run
+    if kept is not None and is_current(kept, case):
         mc = kept
         origin = (f"{mc.draws:,} variants of the case were drawn (seed {mc.seed}, the run "
                   "kept with the case; the same seed gives these numbers again)")

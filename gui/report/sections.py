@@ -21,6 +21,7 @@ from PySide6.QtGui import (
 
 from otm.core import Case, Result, solve
 from otm.core.analysis.plausibility import check
+from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.files.casefile import case_digest, case_to_dict
 from otm.core.files.tables import (
     SOLUTION_COLUMNS,
@@ -118,15 +119,19 @@ class Report:
     """The report of one case: solved once, laid out per page size, painted anywhere.
 
     ``when`` is the date and time the report shows (now if None); ``result``
-    may be given when the case is already solved (it must be that case's).
+    may be given when the case is already solved (it must be that case's);
+    ``kept_run`` is the Monte Carlo run kept with the case, which the report
+    shows when it was made on the case's inputs as they are.
     """
 
     def __init__(self, case: Case, result: Result | None = None,
-                 when: datetime | None = None) -> None:
+                 when: datetime | None = None,
+                 kept_run: UncertaintyResult | None = None) -> None:
         ensure_app()
         if result is not None and result.case != case:
             raise ValueError("the result is not the result of this case")
         self.case = case
+        self.kept_run = kept_run
         self.result = result if result is not None else solve(case)
         self.when = when if when is not None else datetime.now().astimezone()
         self.version = program_version()

@@ -457,7 +457,7 @@ def test_failed_format_leaves_old_file(saved: tuple[Path, bytes], case: Case,
     def boom(_case: Case) -> str:
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setattr(otm.core.files.casefile, "format_case", boom)
+    monkeypatch.setattr(otm.core.files.casefile, "format_document", boom)
     other = dataclasses.replace(case, title="changed")
     with pytest.raises(RuntimeError, match="disk on fire"):
         save_case(other, path)

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from otm.core import load_case, save_case
+from otm.core import save_case
 from otm.core.files.casefile import read_example
 from otm.core.model.units import FOOT, G
 from otm.gui.cli import EXIT_USER_ERROR, main
@@ -414,17 +414,17 @@ def test_uncertainty_without_a_block_is_a_user_error(tmp_path: Path,
 def test_uncertainty_keep_writes_the_case_with_its_run(tmp_path: Path,
                                                       capsys: pytest.CaptureFixture[str]) -> None:
     """--keep writes the case with the run in it; the file reads back with it, current."""
-    from otm.core.files.saved_run import is_current
+    from otm.core.files.casefile import read_document
 
     out = tmp_path / "kept.otm"
     assert main(["uncertainty", "--example", "--draws", "120", "--seed", "3", "--json",
                  "--keep", str(out)]) == 0
     printed = json.loads(capsys.readouterr().out)
-    case = load_case(out)
-    run = case.uncertainty_results
+    kept, _ = read_document(out)
+    run = kept.kept_run
     assert run is not None
     assert (run.draws, run.seed) == (120, 3)
-    assert is_current(case)
+    assert kept.run_is_current
     assert [c.probability for c in run.clusters] == \
         [c["probability"] for c in printed["clusters"]]
     assert main(["uncertainty", "--example", "--draws", "10", "--keep",

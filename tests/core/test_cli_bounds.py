@@ -112,7 +112,7 @@ def test_a_failed_write_names_the_users_file(capsys: pytest.CaptureFixture[str],
     def full(case: object, path: object) -> None:
         raise OSError(28, "No space left on device", str(tmp_path / ".out.otm.abcd1234.tmp"))
 
-    monkeypatch.setattr(cli, "save_case", full)
+    monkeypatch.setattr(cli, "save_document", full)
     status, _, err = run(capsys, "convert", "--example", "-o", str(out))
     assert status == EXIT_USER_ERROR
     assert err == f"otm: {out}: cannot be written: No space left on device\n"

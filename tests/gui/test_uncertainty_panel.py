@@ -347,8 +347,8 @@ def test_a_finished_run_is_kept_with_the_case_as_one_undoable_step(qtbot, panel,
     before, steps = document.case, document.undo_stack.count()
     assert not document.modified
     result = _run(qtbot, panel, 150, seed=4)
-    assert document.case.uncertainty_results is result
-    assert document.case == before  # not an input: the solve is the same
+    assert document.kept_run is result
+    assert document.case is before  # not an input: the case is the same
     assert document.modified  # but it is saved with the case
     assert document.undo_stack.count() == steps + 1
     assert document.undo_stack.undoText() == "Monte Carlo run"
@@ -367,8 +367,7 @@ def test_a_finished_run_is_kept_with_the_case_as_one_undoable_step(qtbot, panel,
 def test_a_case_opened_with_a_run_shows_it(qtbot, document, selection, mc_result):
     """A run read from a file shows without a new run; once the inputs change it
     is marked out of date, and it is kept until the next run replaces it."""
-    case = dataclasses.replace(read_example()[0], uncertainty_results=mc_result)
-    document.replace_case(case, None)
+    document.replace_case(read_example()[0], None, kept_run=mc_result)
     panel = UncertaintyPanel(document, selection)
     qtbot.addWidget(panel)
     assert panel.last_result is mc_result
@@ -382,3 +381,54 @@ def test_a_case_opened_with_a_run_shows_it(qtbot, document, selection, mc_result
     document.edit(moved, "cg height")
     assert panel.out_of_date
     assert panel.last_result is mc_result
+
+
+def test_the_window_saves_and_reopens_the_kept_run_beside_the_case(qtbot, tmp_path, mc_result):
+    """The run is kept in the document, not in the case: Save writes it, Open
+    reads it back current, an edit keeps it out of date, and undoing the
+    keeping step takes it away while the case stays the very same value."""
+    from PySide6.QtCore import QSettings
+
+    from otm.core.files.casefile import read_document
+    from otm.gui.main_window import MainWindow
+
+    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
+    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path))
+    window = MainWindow(autosave_folder=tmp_path / "autosave")
+    qtbot.addWidget(window)
+    document = window.document
+    case = document.case
+    document.keep_run(mc_result)
+    assert document.case is case
+    assert document.modified
+    for name in ("kept.otm", "kept.xlsx"):
+        path = tmp_path / name
+        assert window._write(path)
+        record, _ = read_document(path)
+        assert record.kept_run is not None
+        assert record.run_is_current
+        assert record.case == case
+    assert window.open_path(tmp_path / "kept.otm")
+    assert document.kept_run is not None
+    assert document.kept_run is not mc_result
+    assert window.uncertainty.last_result is document.kept_run
+    assert not window.uncertainty.out_of_date
+    assert not document.modified
+    moved = edit.set_field(document.case, "rest.x", document.case.rest.x + 0.3)
+    document.edit(moved, "rest x")
+    assert window.uncertainty.out_of_date
+    assert document.kept_run is not None
+    document.undo_stack.undo()
+    assert not window.uncertainty.out_of_date
+
+
+def test_undoing_a_kept_run_changes_no_case_and_solves_nothing(qtbot, document, mc_result):
+    case, result = document.case, document.result
+    document.keep_run(mc_result)
+    document.undo_stack.undo()
+    assert document.kept_run is None
+    assert document.case is case
+    assert document.result is result
+    document.undo_stack.redo()
+    assert document.kept_run is mc_result
+    assert document.result is result

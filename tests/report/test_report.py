@@ -611,7 +611,6 @@ def test_the_monte_carlo_has_its_own_section(tmp_path):
 def test_the_monte_carlo_section_shows_the_run_kept_with_the_case(tmp_path):
     """A current kept run is the one reported; one made on other inputs is named
     and the seeded run of the report shown instead."""
-    import dataclasses
     import subprocess
     import unicodedata
 
@@ -620,22 +619,21 @@ def test_the_monte_carlo_section_shows_the_run_kept_with_the_case(tmp_path):
     from otm.core.model import edit
     from otm.gui.report import write_pdf
 
-    def text_of(case, name):
+    def text_of(case, name, kept_run):
         path = tmp_path / name
-        write_pdf(case, path)
+        write_pdf(case, path, kept_run=kept_run)
         out = subprocess.run(["pdftotext", "-layout", str(path), "-"], check=True,
                              capture_output=True, text=True).stdout
         return " ".join(unicodedata.normalize("NFKC", out).split())
 
     case = read_example()[0]
     run = run_uncertainty(case, 600, seed=23)
-    kept = dataclasses.replace(case, uncertainty_results=run)
-    shown = text_of(kept, "kept.pdf")
+    shown = text_of(case, "kept.pdf", run)
     assert "600 variants of the case were drawn (seed 23, the run kept with the case" in shown
     first = run.clusters[0]
     assert f"{100 * first.probability:.1f} %" in shown
-    moved = edit.set_field(kept, "rest.x", kept.rest.x + 0.3)
-    other = text_of(moved, "moved.pdf")
+    moved = edit.set_field(case, "rest.x", case.rest.x + 0.3)
+    other = text_of(moved, "moved.pdf", run)
     assert "2,000 variants of the case were drawn (seed 1" in other
     assert "the run kept with the case (600 draws, seed 23) was made on other inputs" in other
 

@@ -2,9 +2,8 @@
 :func:`otm.core.analysis.uncertainty.run_uncertainty` gives, a case file keeps
 (:mod:`otm.core.files.saved_run`) and the application shows.
 
-Defined here, in the model layer, so that a :class:`otm.core.model.case.Case` can
-carry the run kept with it without the model depending on the analysis that
-makes it. SI units throughout.
+A run is not a model input: a case file keeps it beside the case, in a
+:class:`otm.core.files.document.CaseDocument`. SI units throughout.
 """
 
 from __future__ import annotations
