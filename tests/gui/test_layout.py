@@ -11,7 +11,7 @@ from PySide6.QtWidgets import QApplication
 
 from otm.gui.main_window import MainWindow
 from otm.gui.plots import PLOT_NAMES
-from otm.gui.uncertainty_panel import INPUT_COLUMN, INPUTS
+from otm.gui.uncertainty_inputs import INPUT_COLUMN, INPUTS
 
 SIZES = [(1366, 768), (1920, 1080)]
 

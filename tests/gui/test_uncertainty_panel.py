@@ -26,7 +26,8 @@ from otm.core.files.casefile import read_example
 from otm.core.model import edit
 from otm.core.model.units import FOOT
 from otm.gui.plots import PlotsPanel
-from otm.gui.uncertainty_panel import COLUMNS, DIST_COLUMN, UncertaintyPanel
+from otm.gui.uncertainty_inputs import COLUMNS, DIST_COLUMN
+from otm.gui.uncertainty_panel import UncertaintyPanel
 
 # model.md, "The paper's case": this project's solutions of Table 2 (roll #).
 PAPER_ROLLS = (1.946, 3.653)
