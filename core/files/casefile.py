@@ -8,7 +8,10 @@ Monte Carlo run kept with it. :func:`read_case`, :func:`load_case` and
 :func:`save_case` deal in the case alone; :func:`read_document`,
 :func:`read_document_for_editing` and :func:`save_document` keep the run too.
 
-The names of :mod:`otm.core.files.case_json` are available here too.
+The names of :mod:`otm.core.files.case_json` are available here too. The
+workbook modules are imported when a workbook is read or written: openpyxl
+takes longer to import than the rest of the core, and a ``.otm`` file or the
+application's start needs none of it.
 """
 
 from __future__ import annotations
@@ -41,7 +44,6 @@ from .case_json import (
     write_atomic,
 )
 from .document import CaseDocument
-from .workbook import read_workbook_document, save_workbook
 
 __all__ = [
     "DIGEST_DIGITS", "FORMAT", "MAX_FILE_BYTES", "VERSION", "CaseDocument", "CaseWarning",
@@ -77,6 +79,8 @@ def read_document(path: str | os.PathLike[str]) -> tuple[CaseDocument, list[str]
         if info is not None and not stat.S_ISREG(info.st_mode) and not stat.S_ISDIR(info.st_mode):
             raise CaseError([Problem("file", "is not a regular file (a device, a pipe or a "
                                      "socket); a workbook is a file on disk")], source)
+        from .workbook import read_workbook_document  # openpyxl: only a workbook needs it
+
         return read_workbook_document(path)
     raw = _read_bounded(p, source)
     try:
@@ -146,6 +150,8 @@ def save_document(document: CaseDocument, path: str | os.PathLike[str]) -> None:
     """Write the case and the run kept with it to ``path`` atomically, as
     :func:`save_case` does."""
     if Path(path).suffix.lower() == ".xlsx":
+        from .workbook import save_workbook  # openpyxl: only a workbook needs it
+
         save_workbook(document.case, path, document.kept_run)
         return
     text = format_document(document)
