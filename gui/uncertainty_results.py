@@ -253,6 +253,7 @@ class ResultsView(QWidget):
         self.update_out_of_date()
         if result is None:
             self.summary_label.setText("No run yet: set the uncertain inputs, then Run.")
+            self._clear_histogram_labels()
             self.histogram_curve.setData([], [], stepMode="center")
             self.clusters_table.setRowCount(0)
             self._fill_cluster_headers()
@@ -267,11 +268,15 @@ class ResultsView(QWidget):
         self._draw_histogram(result)
         self._fill_clusters(result)
 
-    def _draw_histogram(self, result: UncertaintyResult) -> None:
+    def _clear_histogram_labels(self) -> None:
         plot = self.histogram.getPlotItem()
         for label in self._histogram_labels:
             plot.removeItem(label)
         self._histogram_labels = []
+
+    def _draw_histogram(self, result: UncertaintyResult) -> None:
+        plot = self.histogram.getPlotItem()
+        self._clear_histogram_labels()
         rolls = np.abs(np.asarray(result.roll_numbers, dtype=float))
         if rolls.size == 0:
             self.histogram_curve.setData([], [], stepMode="center")

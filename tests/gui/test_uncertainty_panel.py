@@ -433,3 +433,21 @@ def test_undoing_a_kept_run_changes_no_case_and_solves_nothing(qtbot, document, 
     document.undo_stack.redo()
     assert document.kept_run is mc_result
     assert document.result is result
+
+
+def test_undoing_a_run_leaves_no_cluster_labels_over_the_empty_histogram(qtbot, panel,
+                                                                           document):
+    import pyqtgraph as pg
+
+    def labels() -> list[str]:
+        items = panel.histogram.getPlotItem().items
+        return [item.textItem.toPlainText() for item in items if isinstance(item, pg.TextItem)]
+
+    _run(qtbot, panel, 150, seed=4)
+    shown = labels()
+    assert shown
+    assert all(text.startswith("#") and text.endswith(" %") for text in shown)
+    document.undo_stack.undo()
+    assert labels() == []
+    document.undo_stack.redo()
+    assert labels() == shown
