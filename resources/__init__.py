@@ -9,10 +9,17 @@ from importlib.resources.abc import Traversable
 
 EXAMPLE = "examples/paper_case.otm"
 
+EXAMPLES = {
+    "paper": EXAMPLE,
+    "two-occupants": "examples/two_occupants.otm",
+}
+"""The bundled examples by name: the paper's four-roll case with its one
+occupant, and the same rollover with two ejected occupants (3L and 2L)."""
+
 
 def resource(name: str) -> Traversable:
     """The packaged file ``name`` (a path relative to this package)."""
     return files(__name__).joinpath(name)
 
 
-__all__ = ["EXAMPLE", "as_file", "resource"]
+__all__ = ["EXAMPLE", "EXAMPLES", "as_file", "resource"]

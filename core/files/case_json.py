@@ -21,39 +21,34 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
-from otm.resources import EXAMPLE, resource
+from otm.resources import EXAMPLE, EXAMPLES, resource
 
 from ..model.case import (
     PATH_INPUTS,
     PATH_MODELS,
-    PORTALS,
     Case,
     CaseError,
-    Occupant,
+    Ejectee,
     Problem,
-    Rest,
-    Slide,
     Template,
     Vehicle,
-    seat_from_offsets,
     validate,
 )
 from ..model.case_dict import FORMAT, VERSION, case_to_dict
-from ..model.units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
+from ..model.uncertainty_block import merged_block
+from ..model.units import UNIT_NAMES, Quantity, UnitSystem, unit_system
 from . import saved_run
 from .document import CaseDocument
+from .occupant_json import as_given, read_blocks, read_entries
 
 MAX_FILE_BYTES = 20 * 1024 * 1024
 
-_DEFAULT_GAMMA = 2.0 * FOOT  # [m], the paper's nominal γ
-_DEFAULT_TOLERANCE = 2.0 * FOOT  # [m]
-_DEFAULT_TOLERANCE_SI = 0.6  # [m]
 
 _TOP_FIELDS = {"format", "version", "title", "units", "vehicle", "path_input", "templates",
-               "occupant", "slide", "rest", "uncertainty", "uncertainty_results"}
+               "occupant", "slide", "rest", "occupants", "uncertainty",
+               "uncertainty_results"}
 _VEHICLE_FIELDS = {"drag_factor", "cg_height", "initial_roll_rate", "initial_yaw_rate",
                    "scale_roll_rate", "path_model", "length", "width"}
-_OCCUPANT_FIELDS = {"chi", "rho", "phi", "lateral", "height", "chi_dot", "gamma", "portal"}
 _TEMPLATE_FIELDS = {"ds", "x", "y", "roll", "yaw"}
 
 
@@ -75,7 +70,7 @@ class _Reader:
                 field: str | None = None) -> None:
         self.covered.add(where)
         # A missing section was reported once; its fields are not reported again.
-        if where.split(".")[0] in self.absent and "." in where:
+        if self._under_absent(where):
             return
         self.problems.append(Problem(where, message, row, field))
 
@@ -90,14 +85,21 @@ class _Reader:
         object) and ``"rest.x"`` by a missing ``rest`` section.
         """
         return (where in self.covered or where.split(",")[0] in self.covered
-                or where.split(".")[0] in self.absent)
+                or where in self.absent or self._under_absent(where))
 
-    def section(self, data: dict[str, Any], name: str) -> dict[str, Any]:
+    def _under_absent(self, where: str) -> bool:
+        """Whether ``where`` is a field of a section that is missing."""
+        return any(where.startswith(name + ".") for name in self.absent)
+
+    def section(self, data: dict[str, Any], name: str, where: str | None = None
+                ) -> dict[str, Any]:
+        """The object ``data[name]`` (``where`` names it, by default ``name``)."""
+        where = where or name
         value = data.get(name)
         if value is None or not isinstance(value, dict):
-            self.problem(name, "is missing" if value is None
+            self.problem(where, "is missing" if value is None
                          else f"must be an object {{...}}, not {_kind(value)}")
-            self.absent.add(name)
+            self.absent.add(where)
             return {}
         return value
 
@@ -236,20 +238,6 @@ def document_from_dict(data: object,
     path_input = r.choice(data, "path_input", "path_input", PATH_INPUTS, "ds_y")
     templates = _templates(r, data.get("templates"), path_input)
 
-    occ = r.section(data, "occupant")
-    r.unknown(occ, _OCCUPANT_FIELDS, "occupant.")
-    occupant = _occupant(r, occ)
-
-    sl = r.section(data, "slide")
-    r.unknown(sl, {"mu_min", "mu_max"}, "slide.")
-    slide = Slide(mu_min=r.number(sl, "mu_min", "slide.mu_min", "none"),
-                  mu_max=r.number(sl, "mu_max", "slide.mu_max", "none"))
-    rs = r.section(data, "rest")
-    r.unknown(rs, {"x", "y", "tolerance"}, "rest.")
-    tol_default = _DEFAULT_TOLERANCE if units == "us" else _DEFAULT_TOLERANCE_SI
-    rest = Rest(x=r.number(rs, "x", "rest.x", "length"),
-                y=r.number(rs, "y", "rest.y", "length"),
-                tolerance=r.number(rs, "tolerance", "rest.tolerance", "length", tol_default))
     uncertainty = data.get("uncertainty")
     if uncertainty is not None and not isinstance(uncertainty, dict):
         r.problem("uncertainty", f"must be an object {{...}}, not {_kind(uncertainty)}")
@@ -258,6 +246,12 @@ def document_from_dict(data: object,
         r.problem("uncertainty", "holds NaN or Infinity, which is not a number a case file "
                   "may hold")
         uncertainty = None
+    if "occupants" in data:
+        entries, offsets = read_entries(r, data, str(units), uncertainty)
+    else:
+        occupant, slide, rest, by_offsets = read_blocks(r, data, "", str(units))
+        entries = [Ejectee("", occupant, slide, rest, None)]
+        offsets = {""} if by_offsets else set()
 
     run = None
     if data.get(saved_run.FIELD) is not None:
@@ -266,13 +260,14 @@ def document_from_dict(data: object,
         except saved_run.RecordError as exc:
             # A damaged run is no reason to refuse the case: it is derived, and Run makes it again.
             r.warnings.append(f"{saved_run.FIELD}.{exc}; the saved Monte Carlo run is left out")
-    case = Case(vehicle=vehicle, templates=tuple(templates), occupant=occupant, slide=slide,
-                rest=rest, title=title, units=str(units), path_input=path_input,
-                uncertainty=uncertainty)
+    first = entries[0]
+    case = Case(vehicle=vehicle, templates=tuple(templates), occupant=first.occupant,
+                slide=first.slide, rest=first.rest, title=title, units=str(units),
+                path_input=path_input, uncertainty=merged_block(uncertainty, first.uncertainty),
+                occupant_name=first.name, others=tuple(entries[1:]))
     document = CaseDocument(case, run)
     # Every problem at once: the model's checks too, except where a value
     # only stands in for one already reported (a missing field is not also NaN).
-    offsets = "lateral" in occ or "height" in occ
     r.problems.extend(_as_given(p, offsets) for p in validate(case) if not r.covers(p.where))
     if r.problems and readable:
         raise UnsolvableCaseError(r.problems, source, document, r.warnings)
@@ -281,13 +276,7 @@ def document_from_dict(data: object,
     return document, r.warnings
 
 
-def _as_given(problem: Problem, offsets: bool) -> Problem:
-    """A problem of ρ named by the fields the file gives when it gives the seat
-    as lateral and height offsets (ρ = √(lateral² + height²))."""
-    if offsets and problem.where == "occupant.rho":
-        return Problem("occupant.lateral", "with occupant.height, the seat's distance from "
-                       f"the CG (ρ) {problem.message}")
-    return problem
+_as_given = as_given
 
 
 def _templates(r: _Reader, rows: object, path_input: str) -> list[Template]:
@@ -318,37 +307,6 @@ def _templates(r: _Reader, rows: object, path_input: str) -> list[Template]:
             x=first if lead == "x" else None,
         ))
     return out
-
-
-def _occupant(r: _Reader, occ: dict[str, Any]) -> Occupant:
-    chi = r.number(occ, "chi", "occupant.chi", "length")
-    polar = "rho" in occ or "phi" in occ
-    offsets = "lateral" in occ or "height" in occ
-    if polar and offsets:
-        r.problem("occupant", "give the seat either as rho and phi or as lateral and height, "
-                  "not both")
-    if offsets and not polar:
-        lateral = r.number(occ, "lateral", "occupant.lateral", "length")
-        height = r.number(occ, "height", "occupant.height", "length")
-        rho, phi = seat_from_offsets(lateral, height)
-        given: tuple[float, float] | None = (lateral, height)
-        if not (math.isfinite(lateral) and math.isfinite(height)):
-            r.cover("occupant.rho", "occupant.phi")
-    elif polar:
-        rho = r.number(occ, "rho", "occupant.rho", "length")
-        phi = r.number(occ, "phi", "occupant.phi", "angle")
-        given = None
-    else:
-        r.problem("occupant.rho", "is missing (give rho and phi, or lateral and height)")
-        r.cover("occupant.phi")
-        rho = phi = math.nan
-        given = None
-    return Occupant(
-        chi=chi, rho=rho, phi=phi, offsets=given,
-        chi_dot=r.number(occ, "chi_dot", "occupant.chi_dot", "speed", 0.0),
-        gamma=r.number(occ, "gamma", "occupant.gamma", "length", _DEFAULT_GAMMA),
-        portal=r.choice(occ, "portal", "occupant.portal", PORTALS, "leading"),
-    )
 
 
 def parse_case(text: str, source: str | None = None) -> tuple[Case, list[str]]:
@@ -550,9 +508,12 @@ def _umask() -> int:
     return mask
 
 
-def read_example() -> tuple[Case, list[str]]:
-    """The bundled example: the paper's case with this project's occupant estimate."""
-    return parse_case(resource(EXAMPLE).read_text(encoding="utf-8"), "example")
+def read_example(name: str = "paper") -> tuple[Case, list[str]]:
+    """A bundled example (:data:`otm.resources.EXAMPLES`): by default the paper's
+    case with this project's occupant estimate; KeyError for a name there is not."""
+    path = EXAMPLE if name == "paper" else EXAMPLES[name]
+    source = "example" if name == "paper" else f"example {name}"
+    return parse_case(resource(path).read_text(encoding="utf-8"), source)
 
 
 DIGEST_DIGITS = 12

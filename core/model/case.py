@@ -1,10 +1,14 @@
-"""A case: one rollover, one ejected occupant; frozen values in SI and radians.
+"""A case: one rollover and its ejected occupants; frozen values in SI and radians.
 
-A :class:`Case` is the whole document. It is built by the file readers, by
-the GUI's undo commands (``dataclasses.replace``) or by a script, and never
-changed in place. :func:`validate` lists every problem it has, each naming
-the template point or the field and what is wrong; :func:`check` raises
-:class:`CaseError` with that list.
+A :class:`Case` is the whole document. Its ``occupant``, ``slide`` and
+``rest`` are its first occupant's, so that everything that solves a case
+solves that one; ``others`` holds the other occupants
+(:mod:`otm.core.model.occupants` gives each as a single-occupant case).
+It is built by the file readers, by the GUI's undo commands
+(``dataclasses.replace``) or by a script, and never changed in place.
+:func:`validate` lists every problem it has, each naming the template point
+or the field and what is wrong; :func:`check` raises :class:`CaseError` with
+that list.
 """
 
 from __future__ import annotations
@@ -174,8 +178,26 @@ class Rest:
 
 
 @dataclass(frozen=True)
+class Ejectee:
+    """One more ejected occupant of a case: their name, seat and portal, slide
+    friction range and point of rest. ``uncertainty`` holds the keys of the
+    uncertainty block that name this occupant's own inputs (``occupant.*``,
+    ``slide.*``, ``rest.*``), in the case's units; None if there are none."""
+
+    name: str
+    occupant: Occupant
+    slide: Slide
+    rest: Rest
+    uncertainty: dict[str, Any] | None = None
+
+
+@dataclass(frozen=True)
 class Case:
-    """One rollover and one ejected occupant, in SI and radians.
+    """One rollover and its ejected occupants, in SI and radians.
+
+    ``occupant``, ``slide`` and ``rest`` are the first occupant's, called
+    ``occupant_name`` ("" for a case of one unnamed occupant); ``others``
+    the other occupants, in order.
 
     ``units`` is how the case is shown and written ("us" or "si"); it does
     not change any value. ``uncertainty`` is the case file's optional block,
@@ -193,6 +215,8 @@ class Case:
     units: str = "us"
     path_input: str = "ds_y"
     uncertainty: dict[str, Any] | None = field(default=None, compare=True)
+    occupant_name: str = ""
+    others: tuple[Ejectee, ...] = ()
 
 
 def _show(system: UnitSystem, value: float, quantity: Quantity) -> str:
@@ -228,7 +252,7 @@ def validate(case: Case) -> list[Problem]:
 
     def need(where: str, value: object, positive: bool = False, nonneg: bool = False,
              row: int | None = None, fld: str | None = None,
-             quantity: Quantity = "none") -> bool:
+             quantity: Quantity = "none", key: str | None = None) -> bool:
         if not _finite(value):
             problems.append(Problem(where, f"{value!r} is not a finite number", row, fld))
             return False
@@ -241,7 +265,7 @@ def validate(case: Case) -> list[Problem]:
             problems.append(Problem(
                 where, f"must not be negative (is {_show(shown, value, quantity)})", row, fld))
             return False
-        limit = limits.FIELD_LIMITS.get(where) if row is None else \
+        limit = limits.FIELD_LIMITS.get(key or where) if row is None else \
             limits.TEMPLATE_LIMITS.get(fld or "")
         if limit is not None and limits.outside(limit, value):
             problems.append(Problem(where, _beyond(shown, limit, value, quantity), row, fld))
@@ -272,26 +296,53 @@ def validate(case: Case) -> list[Problem]:
                                 f"{case.path_input!r} is not one of {', '.join(PATH_INPUTS)}"))
     _validate_templates(case, problems, need, shown)
 
-    o = case.occupant
-    need("occupant.chi", o.chi, quantity="length")
-    need("occupant.rho", o.rho, nonneg=True, quantity="length")
-    need("occupant.phi", o.phi, quantity="angle")
-    need("occupant.chi_dot", o.chi_dot, quantity="speed")
-    need("occupant.gamma", o.gamma, positive=True, quantity="length")
-    if o.portal not in PORTALS:
-        problems.append(Problem("occupant.portal",
-                                f"{o.portal!r} is not one of {', '.join(PORTALS)}"))
-
-    s = case.slide
-    ok_min = need("slide.mu_min", s.mu_min, positive=True)
-    ok_max = need("slide.mu_max", s.mu_max, positive=True)
-    if ok_min and ok_max and s.mu_min > s.mu_max:
-        problems.append(Problem("slide.mu_min",
-                                f"must not exceed slide.mu_max ({s.mu_min:g} > {s.mu_max:g})"))
-    need("rest.x", case.rest.x, quantity="length")
-    need("rest.y", case.rest.y, quantity="length")
-    need("rest.tolerance", case.rest.tolerance, positive=True, quantity="length")
+    entries = [(case.occupant_name, case.occupant, case.slide, case.rest)]
+    entries += [(e.name, e.occupant, e.slide, e.rest) for e in case.others]
+    for i, (name, occupant, slide, rest) in enumerate(entries):
+        # A case of several occupants names each one's fields by its place in the list.
+        prefix = f"occupants[{i}]." if case.others else ""
+        _validate_occupant(prefix, occupant, slide, rest, problems, need)
+        if case.others or name:
+            _validate_name(prefix, name, [e[0] for e in entries[:i]], problems)
     return problems
+
+
+def _validate_occupant(prefix: str, o: Occupant, s: Slide, rest: Rest,
+                       problems: list[Problem], need: Any) -> None:
+    """The problems of one occupant's seat, portal, slide and point of rest;
+    ``prefix`` ("" or "occupants[i].") starts every field's name."""
+    def here(name: str) -> dict[str, str]:
+        return {"where": prefix + name, "key": name}
+
+    need(**here("occupant.chi"), value=o.chi, quantity="length")
+    need(**here("occupant.rho"), value=o.rho, nonneg=True, quantity="length")
+    need(**here("occupant.phi"), value=o.phi, quantity="angle")
+    need(**here("occupant.chi_dot"), value=o.chi_dot, quantity="speed")
+    need(**here("occupant.gamma"), value=o.gamma, positive=True, quantity="length")
+    if o.portal not in PORTALS:
+        problems.append(Problem(prefix + "occupant.portal",
+                                f"{o.portal!r} is not one of {', '.join(PORTALS)}"))
+    ok_min = need(**here("slide.mu_min"), value=s.mu_min, positive=True)
+    ok_max = need(**here("slide.mu_max"), value=s.mu_max, positive=True)
+    if ok_min and ok_max and s.mu_min > s.mu_max:
+        problems.append(Problem(prefix + "slide.mu_min",
+                                f"must not exceed slide.mu_max ({s.mu_min:g} > {s.mu_max:g})"))
+    need(**here("rest.x"), value=rest.x, quantity="length")
+    need(**here("rest.y"), value=rest.y, quantity="length")
+    need(**here("rest.tolerance"), value=rest.tolerance, positive=True, quantity="length")
+
+
+def _validate_name(prefix: str, name: object, earlier: list[str],
+                   problems: list[Problem]) -> None:
+    """An occupant's name: text, not blank, not another occupant's."""
+    where = prefix + "name"
+    if not isinstance(name, str) or not _is_text(name):
+        problems.append(Problem(where, "must be text"))
+    elif not name.strip():
+        problems.append(Problem(where, "is blank; give each occupant a name (such as 3L)"))
+    elif name.strip() in [n.strip() for n in earlier if isinstance(n, str)]:
+        problems.append(Problem(where, f"{name!r} is the name of another occupant; "
+                                "each occupant needs a name of their own"))
 
 
 def _validate_templates(case: Case, problems: list[Problem], need: Any,

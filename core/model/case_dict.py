@@ -14,8 +14,8 @@ import math
 from collections.abc import Callable
 from typing import Any, Final
 
-from .case import Case, Occupant
-from .uncertainty_block import convert_block
+from .case import Case, Occupant, Rest, Slide
+from .uncertainty_block import convert_block, own_block, shared_block
 from .units import Quantity, UnitSystem, tidy, unit_system
 
 FORMAT = "otm-case"
@@ -94,17 +94,38 @@ def case_to_dict(case: Case) -> dict[str, Any]:
         },
         "path_input": case.path_input,
         "templates": templates,
-        "occupant": {"chi": out(o.chi, "length"), **_seat(o, out),
-                     "chi_dot": out(o.chi_dot, "speed"), "gamma": out(o.gamma, "length"),
-                     "portal": o.portal},
-        "slide": {"mu_min": out(case.slide.mu_min, "none"),
-                  "mu_max": out(case.slide.mu_max, "none")},
-        "rest": {"x": out(case.rest.x, "length"), "y": out(case.rest.y, "length"),
-                 "tolerance": out(case.rest.tolerance, "length")},
     }
+    if case.others or case.occupant_name:
+        entries = [(case.occupant_name, case.occupant, case.slide, case.rest,
+                    own_block(case.uncertainty))]
+        entries += [(e.name, e.occupant, e.slide, e.rest, e.uncertainty) for e in case.others]
+        data["occupants"] = []
+        for name, occupant, slide, rest, own in entries:
+            entry = {"name": name, **_occupant_blocks(occupant, slide, rest, out)}
+            if own is not None:
+                entry["uncertainty"] = own
+            data["occupants"].append(entry)
+        shared = shared_block(case.uncertainty)
+        if shared or case.uncertainty == {}:
+            data["uncertainty"] = shared
+        return data
+    data.update(_occupant_blocks(o, case.slide, case.rest, out))
     if case.uncertainty is not None:
         data["uncertainty"] = case.uncertainty
     return data
+
+
+def _occupant_blocks(o: Occupant, slide: Slide, rest: Rest,
+                     out: Callable[[float, Quantity], float]) -> dict[str, Any]:
+    """One occupant's ``occupant``, ``slide`` and ``rest`` objects of a case file."""
+    return {
+        "occupant": {"chi": out(o.chi, "length"), **_seat(o, out),
+                     "chi_dot": out(o.chi_dot, "speed"), "gamma": out(o.gamma, "length"),
+                     "portal": o.portal},
+        "slide": {"mu_min": out(slide.mu_min, "none"), "mu_max": out(slide.mu_max, "none")},
+        "rest": {"x": out(rest.x, "length"), "y": out(rest.y, "length"),
+                 "tolerance": out(rest.tolerance, "length")},
+    }
 
 
 def _seat(o: Occupant, out: Callable[[float, Quantity], float]) -> dict[str, float]:

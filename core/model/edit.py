@@ -39,9 +39,13 @@ def set_field(case: Case, path: str, value: Any) -> Case:
     if "." not in path:
         if path == "path_input":
             return with_path_input(case, value)
-        if path == "units" and case.uncertainty and value != case.units:
-            return dataclasses.replace(case, units=value, uncertainty=convert_block(
-                case.uncertainty, case.units, value))
+        if path == "units" and value != case.units and (
+                case.uncertainty or any(e.uncertainty for e in case.others)):
+            others = tuple(dataclasses.replace(e, uncertainty=convert_block(
+                e.uncertainty, case.units, value) if e.uncertainty else e.uncertainty)
+                for e in case.others)
+            return dataclasses.replace(case, units=value, others=others, uncertainty=convert_block(
+                case.uncertainty, case.units, value) if case.uncertainty else case.uncertainty)
         return dataclasses.replace(case, **{path: value})
     section, name = path.split(".", 1)
     if section not in SECTIONS:

@@ -66,6 +66,39 @@ def key_quantity(key: str) -> Quantity | None:
     return None
 
 
+OWN_KEYS: Final = ("occupant.", "slide.", "rest.")
+"""The starts of the keys that name one occupant's own inputs; the others
+(``vehicle.*``, ``templates.*``) are shared by every occupant of a case."""
+
+
+def is_own_key(key: str) -> bool:
+    """Whether the key ``key`` names an occupant's own input."""
+    return key.startswith(OWN_KEYS)
+
+
+def own_block(block: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """The entries of a block that belong to the occupant (None if there are none)."""
+    if block is None:
+        return None
+    own = {k: v for k, v in block.items() if is_own_key(k)}
+    return own or None
+
+
+def shared_block(block: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """The entries of a block that every occupant shares (None for no block)."""
+    if block is None:
+        return None
+    return {k: v for k, v in block.items() if not is_own_key(k)}
+
+
+def merged_block(shared: Mapping[str, Any] | None,
+                 own: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """The shared entries and one occupant's own entries as one block (None if neither)."""
+    if shared is None and own is None:
+        return None
+    return {**(shared or {}), **(own or {})}
+
+
 def convert_block(block: Mapping[str, Any], from_units: str, to_units: str) -> dict[str, Any]:
     """The uncertainty block with its numbers re-expressed in ``to_units``.
 
