@@ -26,7 +26,7 @@ from otm.core.analysis.plausibility import check
 from otm.core.files.casefile import read_example
 
 EXIT_USER_ERROR = 2
-COMMANDS = ("solve", "convert", "report", "uncertainty")
+COMMANDS = ("solve", "convert", "report", "uncertainty", "scene")
 
 
 class UsageError(Exception):
@@ -255,8 +255,30 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     unc_p.add_argument("--keep", metavar="OUT",
                        help="also write the case with this run kept in it to OUT (.otm or "
                        ".xlsx; CASE itself to add the run to it); the application shows it")
+    scene_p = sub.add_parser(
+        "scene", help="templates and point of rest from survey points",
+        description="Write a case whose templates are survey points T0, T1, … (T1F ahead "
+        "of the CG gives its yaw) and whose point of rest is the POR point, in x/y input: "
+        "origin at T0, x axis towards T1. Everything else comes from BASE (or the bundled "
+        "example).")
+    scene_p.add_argument("points", metavar="POINTS",
+                         help="a point file (.csv, .txt, …) or a DXF drawing (.dxf)")
+    scene_p.add_argument("-o", "--output", required=True, metavar="CASE.otm",
+                         help="the case to write (.otm or .xlsx)")
+    scene_p.add_argument("--case", dest="base", metavar="BASE",
+                         help="the case that gives the parameters and, template by template, "
+                         "the roll numbers (and a yaw where no point gives one)")
+    scene_p.add_argument("--order", default="PNEZD", type=str.upper,
+                         help="the point file's columns: PNEZD (default), PENZD, NEZD, ENZD "
+                         "or XYZD; a DXF drawing has none")
+    scene_p.add_argument("--units", choices=("ft", "m"), default=None,
+                         help="the point file's length unit (required for a point file, and "
+                         "for a DXF drawing that does not set $INSUNITS)")
+    scene_p.add_argument("--quarter-rolls", choices=("left", "right"), default=None,
+                         help="template n at n/4 rolls (negative for left-side leading), "
+                         "instead of BASE's roll numbers")
     commands = {"solve": solve_p, "convert": convert_p, "report": report_p,
-                "uncertainty": unc_p}
+                "uncertainty": unc_p, "scene": scene_p}
     return parser, commands
 
 
@@ -326,6 +348,39 @@ def _convert_input(args: argparse.Namespace) -> Case:
     return case
 
 
+def run_scene(args: argparse.Namespace) -> int:
+    """``otm scene``: a case from survey points, what was taken and skipped printed."""
+    from otm.core.files.scene_files import read_points
+    from otm.core.model.scene_points import case_from_points
+
+    out = check_output(args.output, "-o", (".otm", ".xlsx"))
+    if args.base is None:
+        base, base_name = read_example()[0], "the bundled example"
+    else:
+        base, base_name = load(args.base, False), args.base
+    is_dxf = Path(args.points).suffix.lower() == ".dxf"
+    read = read_points(args.points, args.order, args.units)
+    for note in read.notes:
+        print(f"otm: warning: {args.points}: {note}", file=sys.stderr)
+    made = case_from_points(list(read.points), base, base_templates=args.base is not None,
+                            quarter_rolls=args.quarter_rolls, source=args.points)
+    how = "a DXF drawing" if is_dxf else f"columns {args.order}"
+    units = f", {args.units}" if args.units else ""
+    print(f"{args.points}: {len(read.points)} points ({how}{units})")
+    for line in made.took:
+        print(f"took {line}")
+    for line in made.skipped:
+        print(f"skipped {line}")
+    print(f"the vehicle, occupant and slide are those of {base_name}")
+    problems = validate(made.case)
+    if problems:
+        raise CaseError(problems, args.points)
+    warn_implausible(solve(made.case), str(out))
+    write_output(out, lambda: save_case(made.case, out))
+    print(f"wrote {out}")
+    return 0
+
+
 def run_report(args: argparse.Namespace) -> int:
     """``otm report``: the printed report as PDF (Qt, but no window)."""
     out = check_output(args.output, "-o", (".pdf",))
@@ -371,7 +426,7 @@ def open_window(path: str | None) -> int:
     """``otm``, ``otm CASE``, ``otm --example``: the application, if it can be shown."""
     if no_display():
         print("otm: no display to open the window on (set DISPLAY); the solve, report, "
-              "convert and uncertainty commands need none", file=sys.stderr)
+              "convert, uncertainty and scene commands need none", file=sys.stderr)
         return EXIT_USER_ERROR
     from otm.gui.app import run_app
 
@@ -412,6 +467,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return run_convert(args)
         if args.command == "report":
             return run_report(args)
+        if args.command == "scene":
+            return run_scene(args)
         return run_uncertainty(args)
     except CaseError as exc:
         print(describe_error(exc), file=sys.stderr)
