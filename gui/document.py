@@ -28,6 +28,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 from otm.core import Case, Problem, Result, validate
 from otm.core.analysis.uncertainty import UncertaintyResult
 from otm.core.model.edit import get_field, set_field
+from otm.core.model.scene import Scene
 
 from .solver import Solver
 
@@ -94,6 +95,23 @@ class CaseChange(QUndoCommand):
         self.document._set_case(self.before, self.before_drafts)
 
 
+class SceneChange(QUndoCommand):
+    """Replace the document's scene (its underlay and point layers) by another;
+    undo puts the old one back. The case is not touched."""
+
+    def __init__(self, document: Document, before: Scene, after: Scene, text: str) -> None:
+        super().__init__(text)
+        self.document = document
+        self.before = before
+        self.after = after
+
+    def redo(self) -> None:
+        self.document._set_scene(self.after)
+
+    def undo(self) -> None:
+        self.document._set_scene(self.before)
+
+
 class Document(QObject):
     """One open case and everything that follows from it.
 
@@ -109,6 +127,7 @@ class Document(QObject):
     """
 
     case_changed = Signal(object)
+    scene_changed = Signal(object)
     result_changed = Signal(object)
     problems_changed = Signal(list)
     path_changed = Signal(object)
@@ -121,6 +140,8 @@ class Document(QObject):
         self._case = case
         self._saved = case  # the case as last read or written
         self._path = path
+        self._scene = Scene()
+        self._saved_scene = self._scene
         self._drafts: dict[DraftKey, str] = {}
         self._read: tuple[Case, list[Problem]] | None = (case, list(problems)) \
             if problems else None
@@ -182,6 +203,21 @@ class Document(QObject):
         self.undo_stack.push(CaseChange(self, self._case, after, text, merge_key,
                                         self._drafts, drafts))
 
+    @property
+    def scene(self) -> Scene:
+        """The scene diagram kept with the case (underlay, point layers)."""
+        return self._scene
+
+    def set_scene(self, scene: Scene, text: str) -> None:
+        """Make ``scene`` the document's scene, as one undoable step called ``text``
+        (``scene_changed`` follows)."""
+        if scene != self._scene:
+            self.undo_stack.push(SceneChange(self, self._scene, scene, text))
+
+    def _set_scene(self, scene: Scene) -> None:
+        self._scene = scene
+        self.scene_changed.emit(scene)
+
     def keep_run(self, run: UncertaintyResult) -> None:
         """Keep a finished Monte Carlo run with the case, as one undoable step.
 
@@ -193,13 +229,15 @@ class Document(QObject):
                                         before_drafts=self._drafts, after_drafts=self._drafts))
 
     def replace_case(self, case: Case, path: Path | None,
-                     problems: list[Problem] | None = None) -> None:
-        """Load another case (File › Open/New): a fresh history, clean.
+                     problems: list[Problem] | None = None, scene: Scene | None = None) -> None:
+        """Load another case (File › Open/New) and its scene: a fresh history, clean.
 
         ``problems``: those of a file that holds some, listed as the file has
         them (see :func:`otm.core.files.casefile.read_case_for_editing`).
         """
         self.undo_stack.clear()
+        self._saved_scene = scene or Scene()
+        self._set_scene(self._saved_scene)
         self._path = path
         self._read = (case, list(problems)) if problems else None
         self._saved = case
@@ -239,6 +277,7 @@ class Document(QObject):
         """Record a save under a new name and mark the history clean."""
         self._path = path
         self._saved = self._case
+        self._saved_scene = self._scene
         self.undo_stack.setClean()
         self.path_changed.emit(path)
 
@@ -250,6 +289,8 @@ class Document(QObject):
         if stack.isClean():
             return False
         if self._drafts:  # typed text that is no number: closing would lose it
+            return True
+        if self._scene != self._saved_scene:
             return True
         saved = self._saved
         if stack.cleanIndex() < 0 or saved.uncertainty_results is not \

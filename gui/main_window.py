@@ -1,6 +1,7 @@
 """The main window: menus, docks and the open document.
 
-Layout: the four linked plots in the centre; the template table, the case
+Layout: the four linked plots in the centre, the Scene view in a tab beside
+them; the template table, the case
 parameters and the uncertainty as tabbed docks on the left, the trajectory
 views under them; the solutions table under the plots, as tall as its rows.
 Dock and window geometry are remembered between sessions (QSettings).
@@ -29,6 +30,7 @@ from PySide6.QtWidgets import (
     QMainWindow,
     QMenu,
     QMessageBox,
+    QTabWidget,
     QTextBrowser,
     QVBoxLayout,
     QWidget,
@@ -50,6 +52,8 @@ from .paper import PAPERS, paper_for_units
 from .parameters import ParametersPanel
 from .plausibility import WARNING_COLOR, warnings_of
 from .plots import PlotsPanel
+from .scene_dialogs import SceneMenu
+from .scene_view import ScenePanel
 from .selection import Selection
 from .solutions_table import SolutionsTable
 from .template_editor import TemplateEditor
@@ -91,7 +95,14 @@ class MainWindow(QMainWindow):
         self.solutions = SolutionsTable(self.document, self.selection)
         self.trajectory = TrajectoryPanel(self.document, self.selection)
         self.uncertainty = UncertaintyPanel(self.document, self.selection)
-        self.setCentralWidget(self.plots)
+        self.scene = ScenePanel(self.document)
+        self.centre = QTabWidget()
+        self.centre.setObjectName("centreTabs")
+        self.centre.setDocumentMode(True)
+        self.centre.addTab(self.plots, "Plots")
+        self.centre.addTab(self.scene, "Scene")
+        self.setCentralWidget(self.centre)
+        self._link_scene()
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks
                             | QMainWindow.DockOption.AllowTabbedDocks)
         self.templates_dock = self._dock("Templates", self.templates,
@@ -143,6 +154,21 @@ class MainWindow(QMainWindow):
                          | QDockWidget.DockWidgetFeature.DockWidgetClosable)
         self.addDockWidget(area, dock)
         return dock
+
+    def _link_scene(self) -> None:
+        """The template table and the Scene view select the same templates."""
+        view = self.templates.view
+        self.scene.template_clicked.connect(lambda row: view.select_rows([row]))
+        self.scene.wanted.connect(lambda: self.centre.setCurrentWidget(self.scene))
+
+        def selected(*_: object) -> None:
+            rows = view.selected_rows()
+            if not rows and view.currentIndex().isValid():
+                rows = [view.currentIndex().row()]
+            self.scene.show_rows([r for r in rows if r < self.templates.model.template_count])
+
+        view.selectionModel().selectionChanged.connect(selected)
+        view.selectionModel().currentChanged.connect(selected)
 
     def _restore_layout(self) -> None:
         settings = QSettings()
@@ -221,11 +247,12 @@ class MainWindow(QMainWindow):
             self.paper_actions.addAction(action)
             action.triggered.connect(lambda _=False, k=key: self.set_paper(k))
         self.quit_action = self._action("&Quit", self.close, QKeySequence.StandardKey.Quit)
+        self.scene_menu = SceneMenu(self.scene, self)
         self.recent_menu = QMenu("Open &Recent", self)
         self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
         for a in (self.new_action, self.open_action, self.recent_menu, self.example_action, None,
                   self.save_action, self.save_as_action, None, self.import_action,
-                  self.export_action, None, self.preview_action, self.print_action,
+                  self.export_action, self.scene_menu, None, self.preview_action, self.print_action,
                   self.pdf_action, self.paper_menu, None, self.quit_action):
             if a is None:
                 file.addSeparator()
