@@ -258,7 +258,11 @@ class SceneMenu(QMenu):
         except (OSError, CaseError) as exc:
             self._error(f"The points of “{path.name}” cannot be imported", exc)
             return False
-        layer = PointLayer(str(path.resolve()), order, units, frame, read.points)
+        try:
+            digest = file_sha256(path)
+        except OSError:
+            digest = ""
+        layer = PointLayer(str(path.resolve()), order, units, frame, read.points, digest)
         scene = dataclasses.replace(document.scene, layers=(*document.scene.layers, layer))
         stack = document.undo_stack
         stack.beginMacro(f"Import points from {path.name}")

@@ -254,7 +254,24 @@ class ScenePanel(QWidget):
         xs = np.array([p[0] for p in pts]) * k
         ys = np.array([p[1] for p in pts]) * k
         self.points_item.setData(xs, ys)
-        self.point_labels.set_labels([p[2] for p in pts], xs, ys)
+        self._label_points()
+
+    def _label_points(self) -> None:
+        """The survey points' descriptions, but for a front point (T1F) and a template
+        point where its template is (the outline's number names it)."""
+        pts = [p for layer in self.document.scene.layers for p in layer.case_points()]
+        at = template_positions(self.document.case)
+        k, keep = self.per_metre, []
+        for x, y, text in pts:
+            name = text.strip().upper()
+            if name.startswith("T") and name.endswith("F") and name[1:-1].isdigit():
+                continue
+            if name.startswith("T") and name[1:].isdigit() and int(name[1:]) < len(at) and \
+                    math.hypot(at[int(name[1:])][0] - x, at[int(name[1:])][1] - y) < 0.01:
+                continue
+            keep.append((k * x, k * y, text))
+        self.point_labels.set_labels([t for _, _, t in keep], [x for x, _, _ in keep],
+                                     [y for _, y, _ in keep])
 
     def snap_points(self) -> list[tuple[float, float]]:
         """The survey points' positions [m] in the case frame (for snapping)."""
@@ -320,6 +337,7 @@ class ScenePanel(QWidget):
             heads_x.append(k * (x + 0.5 * case.vehicle.length * math.cos(yaw)))
             heads_y.append(k * (y + 0.5 * case.vehicle.length * math.sin(yaw)))
         self.outlines_item.setData(lines_x, lines_y)
+        self._label_points()
         if len(poses) > 1:
             self.rest_outline_item.setData(*self.outline(*poses[-1]))
         else:

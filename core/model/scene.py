@@ -109,7 +109,7 @@ class PointLayer:
     path : the file (absolute while open); order, units : how it was read (a
     DXF drawing has no order; its units may be its own, None); frame : the
     survey's coordinates to the case frame; points : as read (not saved: the
-    file is read again on opening)
+    file is read again on opening); sha256 : the file's digest when it was read
     """
 
     path: str
@@ -117,6 +117,7 @@ class PointLayer:
     units: str | None
     frame: Frame
     points: tuple[SurveyPoint, ...] = field(default=(), compare=False)
+    sha256: str = ""
 
     def case_points(self) -> list[tuple[float, float, str]]:
         """Each point's (x, y) [m] in the case frame and its description."""
