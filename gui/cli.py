@@ -13,7 +13,6 @@ value outside its usual range (:mod:`otm.core.analysis.plausibility`) is a
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import os
 import sys
 import time
@@ -21,7 +20,16 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TextIO
 
-from otm.core import Case, CaseError, Result, read_case, save_case, solve, validate
+from otm.core import (
+    Case,
+    CaseDocument,
+    CaseError,
+    Result,
+    read_document,
+    save_document,
+    solve,
+    validate,
+)
 from otm.core.analysis.plausibility import check
 from otm.core.files.casefile import read_example
 
@@ -35,14 +43,22 @@ class UsageError(Exception):
 
 def load(path: str | None, example: bool) -> Case:
     """The case named on the command line (or the example), warnings on stderr."""
+    return load_document(path, example).case
+
+
+def load_document(path: str | None, example: bool) -> CaseDocument:
+    """The case named on the command line (or the example) and the Monte Carlo
+    run its file keeps, warnings on stderr."""
     if example == (path is not None):
         raise UsageError("give a case file or --example (one of the two)")
     if example:
         case, notes = read_example()
+        document = CaseDocument(case)
         source = "example"
     else:
         assert path is not None
-        case, notes = read_any(path)
+        document, notes = read_any(path)
+        case = document.case
         source = path
     for note in notes:
         print(f"otm: warning: {source}: {note}", file=sys.stderr)
@@ -54,7 +70,7 @@ def load(path: str | None, example: bool) -> Case:
             specs_of(case)
         except CaseError as exc:
             raise CaseError(exc.problems, source) from None
-    return case
+    return document
 
 
 def source_name(args: argparse.Namespace) -> str:
@@ -85,15 +101,15 @@ def describe_error(exc: CaseError) -> str:
     return "\n".join(lines)
 
 
-def read_any(path: str) -> tuple[Case, list[str]]:
-    """A case from a ``.otm`` file or an Excel workbook (by its suffix; an .ods or
-    .xls one is refused with the message to save it as .xlsx)."""
-    from otm.core.files.workbook import WORKBOOK_SUFFIXES, read_workbook
+def read_any(path: str) -> tuple[CaseDocument, list[str]]:
+    """A case and its kept run from a ``.otm`` file or an Excel workbook (by its
+    suffix; an .ods or .xls one is refused with the message to save it as .xlsx)."""
+    from otm.core.files.workbook import WORKBOOK_SUFFIXES, read_workbook_document
 
     suffix = Path(path).suffix.lower()
     if suffix in WORKBOOK_SUFFIXES and suffix != ".xlsx":
-        return read_workbook(path)
-    return read_case(path)
+        return read_workbook_document(path)
+    return read_document(path)
 
 
 def program_version() -> str:
@@ -288,7 +304,8 @@ def run_uncertainty(args: argparse.Namespace) -> int:
     from otm.core.files.uncertainty_text import cli_text
 
     out = check_output(args.keep, "--keep", (".otm", ".xlsx")) if args.keep else None
-    case = load(args.case, args.example)
+    document = load_document(args.case, args.example)
+    case = document.case
     warn_if_solvable(case, source_name(args))
     progress = ProgressLine()
     try:
@@ -297,8 +314,8 @@ def run_uncertainty(args: argparse.Namespace) -> int:
         progress.close()
     sys.stdout.write(cli_text(case, result, args.json))
     if out is not None:
-        kept = dataclasses.replace(case, uncertainty_results=result)
-        write_output(out, lambda: save_case(kept, out))
+        kept = document.with_run(result)
+        write_output(out, lambda: save_document(kept, out))
     return 0
 
 
@@ -307,33 +324,35 @@ def run_convert(args: argparse.Namespace) -> int:
     (or a sheet without OTM's Case sheet) the sheet's templates go into BASE (or the
     example), as File › Import Excel does."""
     out = check_output(args.output, "-o", (".otm", ".xlsx"))
-    case = _convert_input(args)
+    document = _convert_input(args)
+    case = document.case
     if out.suffix.lower() == ".xlsx":
         from otm.core.files.workbook import write_workbook
 
         result = solve(case)
         warn_implausible(result, source_name(args))
-        write_output(out, lambda: write_workbook(case, result, out))
+        write_output(out, lambda: write_workbook(case, result, out, document.kept_run))
     else:
         warn_if_solvable(case, source_name(args))
-        write_output(out, lambda: save_case(case, out))
+        write_output(out, lambda: save_document(document, out))
     return 0
 
 
-def _convert_input(args: argparse.Namespace) -> Case:
-    """The case ``otm convert`` writes, its notes and warnings on stderr."""
+def _convert_input(args: argparse.Namespace) -> CaseDocument:
+    """The case ``otm convert`` writes (with the run its file keeps), its notes and
+    warnings on stderr."""
     from otm.core.files.workbook import WORKBOOK_SUFFIXES, import_templates
 
     sheet = args.case
     if args.base is None and (args.example or sheet is None or
                               Path(sheet).suffix.lower() not in WORKBOOK_SUFFIXES):
-        return load(sheet, args.example)
+        return load_document(sheet, args.example)
     if sheet is None or args.example:
         raise UsageError("--case BASE takes the templates of a workbook: give the workbook "
                          "as CASE, not --example")
     if args.base is None:
         try:
-            return load(sheet, False)
+            return load_document(sheet, False)
         except CaseError as exc:
             if not any("case parameters are missing" in p.message for p in exc.problems):
                 raise
@@ -345,28 +364,36 @@ def _convert_input(args: argparse.Namespace) -> Case:
         print(f"otm: warning: {sheet}: {note}", file=sys.stderr)
     print(f"otm: {sheet}: the templates are the sheet's; the vehicle, occupant, slide and "
           f"point of rest are those of {source}", file=sys.stderr)
-    return case
+    return CaseDocument(case)
 
 
 def run_scene(args: argparse.Namespace) -> int:
-    """``otm scene``: a case from survey points, what was taken and skipped printed."""
-    from otm.core.files.scene_files import read_points
+    """``otm scene``: a case from survey points, what was taken and skipped printed.
+    The points are kept as the written case's scene layer, in the frame of BASE's
+    first point layer if it has one (else from T0 towards T1)."""
+    import dataclasses
+
+    from otm.core.files.scene_files import file_sha256, read_points
+    from otm.core.model.scene import PointLayer
     from otm.core.model.scene_points import case_from_points
 
     out = check_output(args.output, "-o", (".otm", ".xlsx"))
     if args.base is None:
-        base, base_name = read_example()[0], "the bundled example"
+        base, base_name = CaseDocument(read_example()[0]), "the bundled example"
     else:
-        base, base_name = load(args.base, False), args.base
+        base, base_name = load_document(args.base, False), args.base
     is_dxf = Path(args.points).suffix.lower() == ".dxf"
-    read = read_points(args.points, args.order, args.units)
+    read = read_points(args.points, None if is_dxf else args.order, args.units)
     for note in read.notes:
         print(f"otm: warning: {args.points}: {note}", file=sys.stderr)
-    made = case_from_points(list(read.points), base, base_templates=args.base is not None,
-                            quarter_rolls=args.quarter_rolls, source=args.points)
+    frame = base.scene.layers[0].frame if base.scene.layers else None
+    made = case_from_points(list(read.points), base.case, base_templates=args.base is not None,
+                            quarter_rolls=args.quarter_rolls, frame=frame, source=args.points)
     how = "a DXF drawing" if is_dxf else f"columns {args.order}"
     units = f", {args.units}" if args.units else ""
     print(f"{args.points}: {len(read.points)} points ({how}{units})")
+    if frame is not None:
+        print(f"the frame is that of {base_name}'s scene")
     for line in made.took:
         print(f"took {line}")
     for line in made.skipped:
@@ -376,7 +403,11 @@ def run_scene(args: argparse.Namespace) -> int:
     if problems:
         raise CaseError(problems, args.points)
     warn_implausible(solve(made.case), str(out))
-    write_output(out, lambda: save_case(made.case, out))
+    layer = PointLayer(str(Path(args.points).resolve()), None if is_dxf else args.order,
+                       args.units, made.frame, read.points, file_sha256(args.points))
+    scene = dataclasses.replace(base.scene, layers=(layer,))
+    document = CaseDocument(made.case, scene=scene)
+    write_output(out, lambda: save_document(document, out))
     print(f"wrote {out}")
     return 0
 
@@ -384,14 +415,16 @@ def run_scene(args: argparse.Namespace) -> int:
 def run_report(args: argparse.Namespace) -> int:
     """``otm report``: the printed report as PDF (Qt, but no window)."""
     out = check_output(args.output, "-o", (".pdf",))
-    case = load(args.case, args.example)
+    document = load_document(args.case, args.example)
+    case = document.case
     result = solve(case)  # a case that cannot be solved is a user error before any Qt starts
     warn_implausible(result, source_name(args))
     from otm.gui.paper import paper_for_units
     from otm.gui.report import write_pdf
 
     paper = args.paper or paper_for_units(case.units)
-    write_output(out, lambda: write_pdf(case, out, paper=paper, result=result))
+    write_output(out, lambda: write_pdf(case, out, paper=paper, result=result,
+                                        kept_run=document.kept_run))
     return 0
 
 

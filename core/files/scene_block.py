@@ -24,6 +24,8 @@ so that saving keeps it), a file changed since it was placed is noted.
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
 import os
 from pathlib import Path
@@ -221,3 +223,40 @@ def _layer(item: object, where: str, folder: Path | None, f: float,
             notes.append(f"the point file {path} cannot be read ({exc}); its points are "
                          "not shown")
     return PointLayer(path, order, units, frame, points, digest)
+
+
+def read_field(data: dict[str, Any], folder: Path | None, system: UnitSystem,
+               warnings: list[str]) -> Scene:
+    """The scene of a case file's parsed JSON (an empty one if it has none); a
+    damaged block is left out, and every note is added to ``warnings``."""
+    block = data.get(FIELD)
+    if block is None:
+        return Scene()
+    try:
+        scene, notes = scene_from_dict(block, folder, system)
+    except SceneBlockError as exc:
+        warnings.append(f"{FIELD}.{exc}; the scene (underlay and points) is left out")
+        return Scene()
+    warnings.extend(notes)
+    return scene
+
+
+def format_field(scene: Scene, folder: Path | None, system: UnitSystem) -> str:
+    """The block as the last field of a case file's text ("" for an empty scene)."""
+    if scene.empty:
+        return ""
+    body = json.dumps(scene_to_dict(scene, folder, system), indent=2, ensure_ascii=False)
+    return f'"{FIELD}": ' + body.replace("\n", "\n  ")
+
+
+def relative_to(scene: Scene, folder: Path) -> Scene:
+    """``scene`` with its files named relative to ``folder`` (where the case file is
+    written), as the block keeps them."""
+    underlay = scene.underlay
+    if underlay is not None:
+        world = _relative(underlay.world_file, folder) if underlay.world_file else None
+        underlay = dataclasses.replace(underlay, path=_relative(underlay.path, folder),
+                                       world_file=world)
+    layers = tuple(dataclasses.replace(layer, path=_relative(layer.path, folder))
+                   for layer in scene.layers)
+    return Scene(underlay, layers)

@@ -9,7 +9,6 @@ import os
 from pathlib import Path
 
 from ..model.case import CaseError, Problem
-from .dxf_points import read_dxf_points
 from .survey_points import PointFile, read_point_file
 
 
@@ -19,6 +18,8 @@ def read_points(path: str | os.PathLike[str], order: str | None,
     ``units``; ``order`` unused) or a text point file (CSV or whitespace, in
     columns ``order`` and ``units``)."""
     if Path(path).suffix.lower() == ".dxf":
+        from .dxf_points import read_dxf_points  # ezdxf: only a drawing needs it
+
         return read_dxf_points(path, units)
     return read_point_file(path, order, units)
 
