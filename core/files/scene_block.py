@@ -61,7 +61,7 @@ def _absolute(text: str, folder: Path | None) -> str:
     p = Path(text)
     if not p.is_absolute() and folder is not None:
         p = folder / p
-    return str(p)
+    return os.path.normpath(p)
 
 
 def _round(value: float) -> float:

@@ -79,3 +79,33 @@ def test_scene_mistakes_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert status == EXIT_USER_ERROR
     assert "none.csv" in err
     assert not out.exists()
+
+
+def test_scene_keeps_the_points_and_takes_the_base_frame(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from otm.core.files.casefile import read_document
+
+    typed = typed_case()
+    base = tmp_path / "base.otm"
+    save_case(typed, base)
+    points = tmp_path / "scene.csv"
+    points.write_text("\n".join(survey_lines(typed, FOOT, "PNEZD")))
+    first = tmp_path / "first.otm"
+    assert run(capsys, "scene", str(points), "-o", str(first), "--case", str(base),
+               "--units", "ft")[0] == 0
+    record, _ = read_document(first)
+    (layer,) = record.scene.layers
+    assert (layer.order, layer.units, len(layer.points)) == ("PNEZD", "ft", 36)
+    # A second survey of the same scene with T0 moved: the base's frame is kept.
+    lines = points.read_text().splitlines()
+    lines[0] = lines[0].replace("T0", "T0 old")
+    lines.append("99,2000.5,5000.5,100,T0")
+    points.write_text("\n".join(lines))
+    second = tmp_path / "second.otm"
+    status, text, err = run(capsys, "scene", str(points), "-o", str(second), "--case",
+                            str(first), "--units", "ft")
+    assert status == 0, err
+    assert "the frame is that of" in text
+    moved = load_case(second).templates[0]
+    assert (moved.x, moved.y) != (0.0, 0.0)
+    assert load_case(second).templates[3].x == pytest.approx(typed.templates[3].x, abs=1e-6)

@@ -240,3 +240,45 @@ def test_opacity_and_visibility_are_undoable(qtbot, window, tmp_path):
     doc.undo_stack.undo()
     assert panel.underlay_item.isVisible()
     assert doc.modified
+
+
+def test_the_scene_is_saved_with_the_case_and_reopened(qtbot, window, tmp_path):
+    image = tmp_path / "diagram.png"
+    draw_diagram(image)
+    calibrate(qtbot, window, image)
+    doc = window.document
+    assert doc.modified
+    placement = doc.scene.underlay.placement
+    path = tmp_path / "case.otm"
+    assert window._write(path)
+    assert not doc.modified
+    window.load(new_case("us"), None)
+    assert doc.scene.underlay is None
+    assert window.open_path(path)
+    assert doc.scene.underlay.placement == pytest.approx(placement)
+    assert window.scene.underlay_item.pixmap().width() == 900
+    assert not doc.modified
+    # A missing image: the case opens, with a note.
+    image.unlink()
+    assert window.open_path(path)
+    assert "diagram.png is missing" in window.last_info.text()
+    assert doc.scene.underlay is not None
+
+
+def test_points_dialog_asks_the_unit_and_previews(qtbot, tmp_path):
+    from otm.gui.scene_dialogs import PointsDialog
+    from PySide6.QtWidgets import QDialogButtonBox
+
+    path = tmp_path / "survey.txt"
+    path.write_text("1 5000.0 2000.0 10 T0\n2 5010 2001 10 T1 front left\n")
+    dialog = PointsDialog(path)
+    qtbot.addWidget(dialog)
+    ok = dialog.buttons.button(QDialogButtonBox.StandardButton.Ok)
+    assert not ok.isEnabled()  # no unit chosen: no default
+    assert dialog.table.item(1, 4).text() == "T1 front left"
+    assert dialog.table.horizontalHeaderItem(1).text() == "N (northing)"
+    dialog.order.setCurrentIndex(dialog.order.findData("PENZD"))
+    assert dialog.table.horizontalHeaderItem(1).text() == "E (easting)"
+    dialog.units.setCurrentIndex(dialog.units.findData("m"))
+    assert ok.isEnabled()
+    assert dialog.chosen() == ("PENZD", "m")

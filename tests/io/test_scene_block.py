@@ -71,3 +71,41 @@ def test_a_damaged_block_names_its_field(tmp_path: Path, change, message) -> Non
     change(block)
     with pytest.raises(SceneBlockError, match=message):
         scene_from_dict(block, tmp_path, US)
+
+
+def test_a_case_file_keeps_its_scene(tmp_path: Path) -> None:
+    import json
+
+    from otm.core.files.casefile import (
+        CaseDocument,
+        case_digest,
+        read_document,
+        read_example,
+        save_document,
+    )
+
+    case = read_example()[0]
+    scene = scene_in(tmp_path)
+    (tmp_path / "cases").mkdir()
+    path = tmp_path / "cases" / "case.otm"
+    save_document(CaseDocument(case, scene=scene), path)
+    data = json.loads(path.read_text())
+    assert data["scene"]["underlay"]["path"] == "../img/diagram.png"
+    assert data["scene"]["points"][0]["path"] == "../survey.txt"
+    read, notes = read_document(path)
+    assert notes == []
+    assert read.case == case
+    assert case_digest(read.case) == case_digest(case)  # not an input
+    assert read.scene.underlay.path == str(tmp_path / "img" / "diagram.png")
+    # A missing underlay opens with a note, and saving keeps it in the block.
+    Path(scene.underlay.path).unlink()
+    read, notes = read_document(path)
+    assert any("is missing; the scene opens without it" in n for n in notes)
+    save_document(read, path)
+    assert json.loads(path.read_text())["scene"]["underlay"]["path"] == "../img/diagram.png"
+    # A damaged block is a warning; the case still opens.
+    data["scene"]["underlay"]["opacity"] = "half"
+    path.write_text(json.dumps(data))
+    read, notes = read_document(path)
+    assert read.scene.empty
+    assert any(n.startswith("scene.underlay.opacity") for n in notes)
