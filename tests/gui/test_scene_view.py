@@ -266,8 +266,9 @@ def test_the_scene_is_saved_with_the_case_and_reopened(qtbot, window, tmp_path):
 
 
 def test_points_dialog_asks_the_unit_and_previews(qtbot, tmp_path):
-    from otm.gui.scene_dialogs import PointsDialog
     from PySide6.QtWidgets import QDialogButtonBox
+
+    from otm.gui.scene_dialogs import PointsDialog
 
     path = tmp_path / "survey.txt"
     path.write_text("1 5000.0 2000.0 10 T0\n2 5010 2001 10 T1 front left\n")
