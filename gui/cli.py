@@ -424,7 +424,7 @@ def run_report(args: argparse.Namespace) -> int:
 
     paper = args.paper or paper_for_units(case.units)
     write_output(out, lambda: write_pdf(case, out, paper=paper, result=result,
-                                        kept_run=document.kept_run))
+                                        kept_run=document.kept_run, scene=document.scene))
     return 0
 
 

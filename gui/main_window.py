@@ -580,7 +580,8 @@ class MainWindow(QMainWindow):
         try:
             dialog = preview_dialog(self.document.case, self, paper=self.paper(),
                                     result=self.document.result,
-                                    kept_run=self.document.kept_run)
+                                    kept_run=self.document.kept_run,
+                                    scene=self.document.scene)
             height = max(600, self.height() - 40)
             dialog.resize(max(760, min(self.width() - 40, int(height * 0.9))), height)
             dialog.open()
@@ -599,7 +600,8 @@ class MainWindow(QMainWindow):
         dialog = QPrintDialog(printer, self)
         if dialog.exec() == QDialog.DialogCode.Accepted:
             print_report(Report(self.document.case, result=self.document.result,
-                                kept_run=self.document.kept_run), printer)
+                                kept_run=self.document.kept_run, scene=self.document.scene),
+                         printer)
 
     def export_pdf(self) -> None:
         if not self._can_report("export a report"):
@@ -617,7 +619,8 @@ class MainWindow(QMainWindow):
 
         try:
             write_pdf(self.document.case, path, paper=paper or self.paper(),
-                      result=self.document.result, kept_run=self.document.kept_run)
+                      result=self.document.result, kept_run=self.document.kept_run,
+                      scene=self.document.scene)
         except (OSError, ValueError) as exc:
             self._error(f"“{path.name}” could not be written", exc)
             return False

@@ -18,6 +18,7 @@ from PySide6.QtWidgets import QWidget
 from otm.core import Case, Result
 from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.files.casefile import write_atomic
+from otm.core.model.scene import Scene
 
 from ..paper import PAPERS, default_paper
 from .sections import Report
@@ -50,9 +51,9 @@ def _write_chunks(handle: IO[bytes], data: bytes) -> None:
 
 def write_pdf(case: Case, path: str | os.PathLike[str], paper: str = "letter",
               result: Result | None = None, when: datetime | None = None,
-              kept_run: UncertaintyResult | None = None) -> None:
-    """Write the report of ``case`` (and the Monte Carlo run kept with it) as a PDF
-    at ``path`` on Letter or A4, portrait.
+              kept_run: UncertaintyResult | None = None, scene: Scene | None = None) -> None:
+    """Write the report of ``case`` (with the Monte Carlo run and the scene diagram
+    kept with it) as a PDF at ``path`` on Letter or A4, portrait.
 
     The whole PDF is made in memory, then written to a temporary file in the
     same folder and moved over ``path`` (``otm.core.files.casefile.write_atomic``): a
@@ -60,7 +61,7 @@ def write_pdf(case: Case, path: str | os.PathLike[str], paper: str = "letter",
     """
     if paper not in PAGE_SIZES:
         raise ValueError(f"unknown paper {paper!r}; use one of {', '.join(PAPERS)}")
-    report = Report(case, result, when, kept_run)
+    report = Report(case, result, when, kept_run, scene)
     data = pdf_bytes(report, paper)
     write_atomic(path, lambda handle: _write_chunks(handle, data), binary=True)
 
@@ -106,14 +107,15 @@ class ReportPreviewDialog(QPrintPreviewDialog):
 
 def preview_dialog(case: Case, parent: QWidget | None = None, paper: str | None = None,
                    result: Result | None = None,
-                   kept_run: UncertaintyResult | None = None) -> ReportPreviewDialog:
+                   kept_run: UncertaintyResult | None = None,
+                   scene: Scene | None = None) -> ReportPreviewDialog:
     """A print preview of the report of ``case``; its Print button prints the same pages.
 
     ``paper`` is "letter" or "a4" (default from the locale); ``result`` saves
     solving again when the window already has it; ``kept_run`` is the Monte
-    Carlo run kept with the case.
+    Carlo run kept with the case, ``scene`` its scene diagram.
     """
-    report = Report(case, result, kept_run=kept_run)
+    report = Report(case, result, kept_run=kept_run, scene=scene)
     return ReportPreviewDialog(report, make_printer(paper), parent)
 
 

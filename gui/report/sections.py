@@ -33,11 +33,13 @@ from otm.core.files.tables import (
 )
 from otm.core.files.text import direction_name
 from otm.core.model.result import Ejection, Minimum
+from otm.core.model.scene import Scene
 from otm.core.model.units import Quantity, UnitSystem, tidy, unit_system
 
 from .charts import Chart, Mark, Series, Span
 from .method import audit_section, method_section
 from .monte_carlo import uncertainty_section
+from .scene_page import scene_section
 from .scene_views import views_section
 from .section_parts import near_misses, plural, side_by_side
 from .typeset import (
@@ -121,17 +123,20 @@ class Report:
     ``when`` is the date and time the report shows (now if None); ``result``
     may be given when the case is already solved (it must be that case's);
     ``kept_run`` is the Monte Carlo run kept with the case, which the report
-    shows when it was made on the case's inputs as they are.
+    shows when it was made on the case's inputs as they are; ``scene`` the
+    scene diagram kept with it, which gets a page of its own.
     """
 
     def __init__(self, case: Case, result: Result | None = None,
                  when: datetime | None = None,
-                 kept_run: UncertaintyResult | None = None) -> None:
+                 kept_run: UncertaintyResult | None = None,
+                 scene: Scene | None = None) -> None:
         ensure_app()
         if result is not None and result.case != case:
             raise ValueError("the result is not the result of this case")
         self.case = case
         self.kept_run = kept_run
+        self.scene = scene
         self.result = result if result is not None else solve(case)
         self.when = when if when is not None else datetime.now().astimezone()
         self.version = program_version()
@@ -272,6 +277,7 @@ SECTIONS: Final = (
     ("summary", "Summary: the question and the answer"),
     ("inputs", "Inputs"),
     ("table1", "Vehicle templates (Table 1)"),
+    ("scene", "The scene diagram"),
     ("plots", "Plots over the roll (Figs 3–6)"),
     ("table2", "Ejection solutions (Table 2), near misses, candidates and bands"),
     ("views", "Top and side view of each solution"),
@@ -294,6 +300,7 @@ def build_blocks(report: Report) -> list[Block]:
     blocks += summary_section(report)
     blocks += [PageBreak(), *inputs_section(report)]
     blocks += table1_section(report)
+    blocks += scene_section(report, report.scene)
     blocks += [PageBreak(), *plots_section(report)]
     blocks += [PageBreak(), *solutions_section(report)]
     blocks += views_section(report)
