@@ -19,8 +19,10 @@ from dataclasses import dataclass
 from typing import Any, Final
 
 import ezdxf
+import numpy as np
 from ezdxf.document import Drawing
 from ezdxf.entities import MText
+from scipy.spatial import cKDTree
 
 from ..model.case import CaseError, Problem
 from ..model.scene_points import SurveyPoint
@@ -140,11 +142,19 @@ def points_of(doc: Drawing, scale: float, notes: list[str]) -> PointFile:
 def _attach(plain: list[tuple[float, float, float, str]],
             labels: list[_Label]) -> dict[int, _Label]:
     """Each label to the nearest free POINT within five text heights, nearest pairs
-    first; POINT index → label."""
-    pairs = sorted(
-        (math.hypot(px - lb.x, py - lb.y), i, j)
-        for i, (px, py, _, _) in enumerate(plain) for j, lb in enumerate(labels)
-        if math.hypot(px - lb.x, py - lb.y) <= 5 * lb.height)
+    first; POINT index → label. The few POINTs near each label are found with a
+    k-d tree (a survey drawing may hold thousands of both)."""
+    if not plain or not labels:
+        return {}
+    tree = cKDTree(np.array([(px, py) for px, py, _, _ in plain], dtype=float))
+    k = min(8, len(plain))
+    pairs = []
+    for j, lb in enumerate(labels):
+        dist, index = tree.query((lb.x, lb.y), k=k, distance_upper_bound=5 * lb.height)
+        for d, i in zip(np.atleast_1d(dist), np.atleast_1d(index), strict=True):
+            if np.isfinite(d):
+                pairs.append((float(d), int(i), j))
+    pairs.sort()
     out: dict[int, _Label] = {}
     used: set[int] = set()
     for _, i, j in pairs:
