@@ -83,7 +83,8 @@ if not any(_IMPORTS_SCIPY.search(py.read_text(encoding="utf-8"))
 
 # Qt files dropped after the analysis: translations (OTM's interface is English)
 # and plugins OTM never loads. Kept plugins: platforms (xcb, wayland, offscreen,
-# windows), platformthemes, imageformats (svg for the icon, ico, png built in),
+# windows), platformthemes, imageformats (svg for the icon, ico, jpeg and tiff for
+# the scene's underlay images, png built in),
 # iconengines (svg), printsupport (the report's print dialog), xcbglintegrations.
 DROP_PARTS = (
     "/translations/",
@@ -97,7 +98,6 @@ DROP_PARTS = (
     "-server.so",
     "/plugins/imageformats/libqpdf", "/plugins/imageformats/qpdf",
     "/plugins/imageformats/libqwebp", "/plugins/imageformats/qwebp",
-    "/plugins/imageformats/libqtiff", "/plugins/imageformats/qtiff",
     "/plugins/imageformats/libqicns", "/plugins/imageformats/qicns",
     "/plugins/imageformats/libqtga", "/plugins/imageformats/qtga",
     "/plugins/imageformats/libqwbmp", "/plugins/imageformats/qwbmp",

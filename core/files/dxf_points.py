@@ -22,7 +22,6 @@ import ezdxf
 import numpy as np
 from ezdxf.document import Drawing
 from ezdxf.entities import MText
-from scipy.spatial import cKDTree
 
 from ..model.case import CaseError, Problem
 from ..model.scene_points import SurveyPoint
@@ -142,18 +141,17 @@ def points_of(doc: Drawing, scale: float, notes: list[str]) -> PointFile:
 def _attach(plain: list[tuple[float, float, float, str]],
             labels: list[_Label]) -> dict[int, _Label]:
     """Each label to the nearest free POINT within five text heights, nearest pairs
-    first; POINT index → label. The few POINTs near each label are found with a
-    k-d tree (a survey drawing may hold thousands of both)."""
+    first; POINT index → label. Each label's distances to every POINT are worked
+    out at once (numpy), so a survey drawing of thousands of both reads quickly."""
     if not plain or not labels:
         return {}
-    tree = cKDTree(np.array([(px, py) for px, py, _, _ in plain], dtype=float))
-    k = min(8, len(plain))
+    px = np.array([p[0] for p in plain], dtype=float)
+    py = np.array([p[1] for p in plain], dtype=float)
     pairs = []
     for j, lb in enumerate(labels):
-        dist, index = tree.query((lb.x, lb.y), k=k, distance_upper_bound=5 * lb.height)
-        for d, i in zip(np.atleast_1d(dist), np.atleast_1d(index), strict=True):
-            if np.isfinite(d):
-                pairs.append((float(d), int(i), j))
+        d = np.hypot(px - lb.x, py - lb.y)
+        near = np.flatnonzero(d <= 5 * lb.height)
+        pairs += [(float(d[i]), int(i), j) for i in near]
     pairs.sort()
     out: dict[int, _Label] = {}
     used: set[int] = set()
