@@ -144,18 +144,22 @@ def test_a_diagram_calibrated_by_clicks_places_templates(qtbot, window, tmp_path
     window.grab().save(str(tmp_path / "scene_calibrated.png"))
 
 
-def test_world_file_gives_the_scale(qtbot, window, tmp_path):
-    image = tmp_path / "aerial.png"
+@pytest.mark.parametrize(("name", "world"), [("aerial.png", "aerial.pgw"),
+                                             ("aerial.jpg", "aerial.jgw"),
+                                             ("aerial.tif", "aerial.tfw")])
+def test_world_file_gives_the_scale(qtbot, window, tmp_path, name, world):
+    image = tmp_path / name
     draw_diagram(image)
     # 0.1 ft a pixel; the upper-left pixel's centre at (1000.05, 2000.0 - 0.05) ft
-    (tmp_path / "aerial.pgw").write_text("0.1\n0\n0\n-0.1\n1000.05\n1999.95\n")
+    (tmp_path / world).write_text("0.1\n0\n0\n-0.1\n1000.05\n1999.95\n")
     assert window.scene_menu.load_underlay(image, world_unit="ft")
     panel = window.scene
     assert "origin" in panel.prompt.text()
     click_pixel(qtbot, panel, *ORIGIN)
     click_pixel(qtbot, panel, *pixel_of(80.0, 0.0))
     underlay = window.document.scene.underlay
-    assert underlay.world_file.endswith("aerial.pgw")
+    assert underlay.world_file.endswith(world)
+    assert window.scene.underlay_item.pixmap().width() == 900
     x, y = apply(underlay.placement, *pixel_of(*MARKS_FT[3]))
     assert math.hypot(x - MARKS_FT[3][0] * FOOT, y - MARKS_FT[3][1] * FOOT) < FOOT / SCALE
 
