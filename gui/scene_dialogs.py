@@ -73,6 +73,7 @@ class PointsDialog(QDialog):
         self.make_templates.toggled.connect(self.rolls.setEnabled)
         self.table = QTableWidget()
         self.table.setMinimumHeight(180)
+        self.table.verticalHeader().setDefaultSectionSize(self.fontMetrics().height() + 6)
         self.note = QLabel()
         self.note.setWordWrap(True)
         self.note.setStyleSheet("color: #a00000;")

@@ -19,7 +19,7 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QKeyEvent, QPen, QPixmap, QTransform
+from PySide6.QtGui import QKeyEvent, QPen, QPixmap, QResizeEvent, QTransform
 from PySide6.QtWidgets import (
     QButtonGroup,
     QCheckBox,
@@ -49,6 +49,9 @@ GREEN = (30, 140, 30)
 GREY = (120, 120, 120)
 PURPLE = (130, 60, 160)
 RED = (200, 30, 30)
+
+LEGEND_MIN_HEIGHT = 300
+"""Below this height [px] of the view its legend would hide the scene: it is left out."""
 
 TOOL_LABELS = {"select": ("Select", "Click an outline to select its template; drag it to "
                           "move it, drag its front handle to turn it"),
@@ -189,10 +192,26 @@ class ScenePanel(QWidget):
         for item in (self.points_item, self.point_labels, self.cg_item, self.handles_item,
                      self.trip_item, self.rest_item, self.marks_item, self.template_labels):
             view.addItem(item)
+        self.legend = self.plot.addLegend(offset=(6, -6), brush=(255, 255, 255, 225),
+                                          pen=(200, 200, 200), labelTextColor=(40, 40, 40),
+                                          labelTextSize="7pt", colCount=3, verSpacing=-6,
+                                          horSpacing=8)
+        for item, name in ((self.outlines_item, "templates"),
+                           (self.rest_outline_item, "vehicle at rest"),
+                           (self.path_item, "vehicle path (model)"),
+                           (self.trip_item, "trip point"),
+                           (self.rest_item, "occupant's point of rest"),
+                           (self.points_item, "survey points")):
+            self.legend.addItem(item, name)
 
     def show_scene_tab(self) -> None:
         """Ask the window to bring the view to the front."""
         self.wanted.emit()
+
+    def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802 (Qt's name)
+        """The legend only where it leaves the scene room."""
+        super().resizeEvent(event)
+        self.legend.setVisible(self.plot.height() >= LEGEND_MIN_HEIGHT)
 
     def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802 (Qt's name)
         if event.key() == Qt.Key.Key_Escape and self.tools.calibration is not None:

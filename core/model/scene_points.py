@@ -181,8 +181,7 @@ def case_from_points(points: list[SurveyPoint], base: Case, *,
         if yaw is None:
             problems.append(Problem(f"template {n}, yaw", f"no yaw: give a T{n}F point ahead "
                                     "of the CG on the vehicle's axis, a rotated block, or a "
-                                    "base case (--case) with a template "
-                                    f"{n}", n, "yaw"))
+                                    f"base case with a template {n}", n, "yaw"))
             yaw = 0.0
         reference = base_tp.yaw if base_tp is not None else previous_yaw
         if reference is not None and yaw_from != "base":
@@ -194,8 +193,8 @@ def case_from_points(points: list[SurveyPoint], base: Case, *,
             roll = base_tp.roll
         else:
             problems.append(Problem(f"template {n}, roll", "no roll number: give a base case "
-                                    f"(--case) with a template {n}, or --quarter-rolls "
-                                    "left|right", n, "roll"))
+                                    f"with a template {n}, or take quarter rolls (template n "
+                                    "at n/4 rolls, left or right)", n, "roll"))
             roll = 0.0
         templates.append(Template(y=y, roll=roll, yaw=yaw, x=x))
         took.append(f"template {n}: {slot.cg.description.strip()} at {slot.cg.where}, "
