@@ -93,6 +93,7 @@ class ScenePanel(QWidget):
         self.selected_rows: list[int] = []
         self.last_notes: list[str] = []
         self._pixmap_path: str | None = None
+        self._label_unit = ""
         self.plot = pg.PlotWidget(background="w", viewBox=SceneViewBox(),
                                   axisItems=steady_axes())
         self.view: SceneViewBox = self.plot.getViewBox()
@@ -341,8 +342,10 @@ class ScenePanel(QWidget):
             self._on_scene_changed(self.document.scene)
             return
         unit = system.label("length")
-        self.plot.setLabel("bottom", f"x along the road ({unit})")
-        self.plot.setLabel("left", f"y, left ({unit})")
+        if unit != self._label_unit:  # a new axis label lays the whole plot out again
+            self._label_unit = unit
+            self.plot.setLabel("bottom", f"x along the road ({unit})")
+            self.plot.setLabel("left", f"y, left ({unit})")
         case, k = self.document.case, self.per_metre
         poses = self.poses()
         xs, ys, heads_x, heads_y, lines_x, lines_y = [], [], [], [], [], []

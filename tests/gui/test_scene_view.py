@@ -287,3 +287,13 @@ def test_points_dialog_asks_the_unit_and_previews(qtbot, tmp_path):
     dialog.units.setCurrentIndex(dialog.units.findData("m"))
     assert ok.isEnabled()
     assert dialog.chosen() == ("PENZD", "m")
+
+
+def test_the_scene_follows_the_case_units(qtbot, window):
+    from otm.core.model.edit import set_field
+
+    doc, panel = window.document, window.scene
+    x_ft = panel.cg_item.getData()[0][3]
+    doc.edit(set_field(doc.case, "units", "si"), "Units")
+    assert "(m)" in panel.plot.getAxis("bottom").labelText
+    assert panel.cg_item.getData()[0][3] == pytest.approx(x_ft * FOOT)
