@@ -26,7 +26,8 @@ from otm.core.files.casefile import read_example
 from otm.core.model import edit
 from otm.core.model.units import FOOT
 from otm.gui.plots import PlotsPanel
-from otm.gui.uncertainty_panel import COLUMNS, DIST_COLUMN, UncertaintyPanel
+from otm.gui.uncertainty_inputs import COLUMNS, DIST_COLUMN
+from otm.gui.uncertainty_panel import UncertaintyPanel
 
 # model.md, "The paper's case": this project's solutions of Table 2 (roll #).
 PAPER_ROLLS = (1.946, 3.653)
@@ -432,3 +433,21 @@ def test_undoing_a_kept_run_changes_no_case_and_solves_nothing(qtbot, document, 
     document.undo_stack.redo()
     assert document.kept_run is mc_result
     assert document.result is result
+
+
+def test_undoing_a_run_leaves_no_cluster_labels_over_the_empty_histogram(qtbot, panel,
+                                                                           document):
+    import pyqtgraph as pg
+
+    def labels() -> list[str]:
+        items = panel.histogram.getPlotItem().items
+        return [item.textItem.toPlainText() for item in items if isinstance(item, pg.TextItem)]
+
+    _run(qtbot, panel, 150, seed=4)
+    shown = labels()
+    assert shown
+    assert all(text.startswith("#") and text.endswith(" %") for text in shown)
+    document.undo_stack.undo()
+    assert labels() == []
+    document.undo_stack.redo()
+    assert labels() == shown
