@@ -28,6 +28,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 from otm.core import Case, CaseDocument, Problem, Result, validate
 from otm.core.analysis.uncertainty import UncertaintyResult
 from otm.core.model.edit import get_field, set_field
+from otm.core.model.scene import Scene
 
 from .solver import Solver
 
@@ -99,7 +100,9 @@ class Document(QObject):
     """One open case and everything that follows from it.
 
     Signals: ``case_changed(Case)`` after every change of the case, its
-    drafts or the run kept with it; ``result_changed(Result)`` when a new result is ready;
+    drafts or the run kept with it; ``scene_changed(Scene)`` after a change of
+    the scene diagram kept with it (its underlay, its points);
+    ``result_changed(Result)`` when a new result is ready;
     ``problems_changed`` when the list of problems (drafts and validation)
     changes; ``path_changed`` when the file name changes; ``busy_changed(bool)``
     when a solve starts to take longer than the edit waits for it, and when it
@@ -110,6 +113,7 @@ class Document(QObject):
     """
 
     case_changed = Signal(object)
+    scene_changed = Signal(object)
     result_changed = Signal(object)
     problems_changed = Signal(list)
     path_changed = Signal(object)
@@ -118,11 +122,12 @@ class Document(QObject):
 
     def __init__(self, case: Case, path: Path | None = None,
                  parent: QObject | None = None, problems: list[Problem] | None = None,
-                 kept_run: UncertaintyResult | None = None) -> None:
+                 kept_run: UncertaintyResult | None = None, scene: Scene | None = None) -> None:
         super().__init__(parent)
         self._case = case
         self._kept_run = kept_run
-        self._saved = CaseDocument(case, kept_run)  # as last read or written
+        self._scene = scene or Scene()
+        self._saved = CaseDocument(case, kept_run, self._scene)  # as last read or written
         self._path = path
         self._drafts: dict[DraftKey, str] = {}
         self._read: tuple[Case, list[Problem]] | None = (case, list(problems)) \
@@ -149,9 +154,14 @@ class Document(QObject):
         return self._kept_run
 
     @property
+    def scene(self) -> Scene:
+        """The scene diagram kept with the case (underlay, point layers)."""
+        return self._scene
+
+    @property
     def record(self) -> CaseDocument:
-        """The case and its kept run, as a file holds them."""
-        return CaseDocument(self._case, self._kept_run)
+        """The case, its kept run and its scene, as a file holds them."""
+        return CaseDocument(self._case, self._kept_run, self._scene)
 
     @property
     def result(self) -> Result | None:
@@ -205,11 +215,20 @@ class Document(QObject):
                                         "Monte Carlo run", before_drafts=self._drafts,
                                         after_drafts=self._drafts))
 
+    def set_scene(self, scene: Scene, text: str) -> None:
+        """Make ``scene`` the case's scene diagram, as one undoable step called ``text``
+        (the case is not touched)."""
+        if scene != self._scene:
+            self.undo_stack.push(CaseChange(self, self.record, self.record.with_scene(scene),
+                                            text, before_drafts=self._drafts,
+                                            after_drafts=self._drafts))
+
     def replace_case(self, case: Case, path: Path | None,
                      problems: list[Problem] | None = None,
-                     kept_run: UncertaintyResult | None = None) -> None:
-        """Load another case (File › Open/New), with the run its file keeps: a
-        fresh history, clean.
+                     kept_run: UncertaintyResult | None = None,
+                     scene: Scene | None = None) -> None:
+        """Load another case (File › Open/New), with the run and the scene its file
+        keeps: a fresh history, clean.
 
         ``problems``: those of a file that holds some, listed as the file has
         them (see :func:`otm.core.files.casefile.read_document_for_editing`).
@@ -217,18 +236,24 @@ class Document(QObject):
         self.undo_stack.clear()
         self._path = path
         self._read = (case, list(problems)) if problems else None
-        self._saved = CaseDocument(case, kept_run)
+        self._saved = CaseDocument(case, kept_run, scene or Scene())
         self._set_record(self._saved, {})
         self.undo_stack.setClean()
         self.path_changed.emit(path)
 
     def _set_record(self, record: CaseDocument, drafts: Drafts) -> None:
-        only_run = record.case is self._case and dict(drafts) == self._drafts
+        same_case = record.case is self._case and dict(drafts) == self._drafts
+        new_scene = record.scene != self._scene
+        self._scene = record.scene
+        if new_scene:
+            self.scene_changed.emit(record.scene)
+        if same_case and record.kept_run is self._kept_run and new_scene:
+            return  # the scene alone changed
         self._drafts = dict(drafts)
         self._kept_run = record.kept_run
         self._case = record.case
         self.case_changed.emit(record.case)
-        if not only_run:  # the same case and drafts have the same problems and result
+        if not same_case:  # the same case and drafts have the same problems and result
             self._refresh()
 
     # Drafts --------------------------------------------------------------
@@ -270,7 +295,8 @@ class Document(QObject):
         if self._drafts:  # typed text that is no number: closing would lose it
             return True
         record = self._saved
-        if stack.cleanIndex() < 0 or record.kept_run is not self._kept_run:
+        if stack.cleanIndex() < 0 or record.kept_run is not self._kept_run \
+                or record.scene != self._scene:
             return True
         saved = record.case
         if self._case.units == saved.units:

@@ -44,6 +44,7 @@ from .case_json import (
     write_atomic,
 )
 from .document import CaseDocument
+from .scene_block import relative_to
 
 __all__ = [
     "DIGEST_DIGITS", "FORMAT", "MAX_FILE_BYTES", "VERSION", "CaseDocument", "CaseWarning",
@@ -88,7 +89,7 @@ def read_document(path: str | os.PathLike[str]) -> tuple[CaseDocument, list[str]
     except UnicodeDecodeError as exc:
         raise CaseError([Problem("file", f"is not UTF-8 text (byte {exc.start})")],
                         source) from None
-    return parse_document(text, source)
+    return parse_document(text, source, p.parent)
 
 
 
@@ -154,5 +155,7 @@ def save_document(document: CaseDocument, path: str | os.PathLike[str]) -> None:
 
         save_workbook(document.case, path, document.kept_run)
         return
+    if not document.scene.empty:  # its files named from the folder the case is written in
+        document = document.with_scene(relative_to(document.scene, Path(path).parent))
     text = format_document(document)
     write_atomic(path, lambda handle: handle.write(text))
