@@ -32,6 +32,15 @@ from otm.core import (
 )
 from otm.core.analysis.plausibility import check
 from otm.core.files.casefile import read_example
+from otm.core.model.case import Problem
+from otm.core.model.occupants import (
+    for_occupant,
+    occupant_count,
+    occupant_index,
+    occupant_label,
+    solve_occupants,
+)
+from otm.resources import EXAMPLES
 
 EXIT_USER_ERROR = 2
 COMMANDS = ("solve", "convert", "report", "uncertainty", "scene")
@@ -41,20 +50,27 @@ class UsageError(Exception):
     """A command line that cannot be carried out, in the user's words."""
 
 
-def load(path: str | None, example: bool) -> Case:
+def load(path: str | None, example: bool | str) -> Case:
     """The case named on the command line (or the example), warnings on stderr."""
     return load_document(path, example).case
 
 
-def load_document(path: str | None, example: bool) -> CaseDocument:
-    """The case named on the command line (or the example) and the Monte Carlo
-    run its file keeps, warnings on stderr."""
-    if example == (path is not None):
+def load_document(path: str | None, example: bool | str) -> CaseDocument:
+    """The case named on the command line (or the example: True or "paper" for the
+    paper's, or another bundled example's name) and the Monte Carlo run its file
+    keeps, warnings on stderr."""
+    if isinstance(example, str) and example not in EXAMPLES and _looks_like_case(example):
+        raise UsageError("give a case file or --example (one of the two)")
+    if bool(example) == (path is not None):
         raise UsageError("give a case file or --example (one of the two)")
     if example:
-        case, notes = read_example()
+        name = example if isinstance(example, str) else "paper"
+        if name not in EXAMPLES:
+            raise UsageError(f"--example {name}: there is no such example; the bundled "
+                             f"examples are {', '.join(EXAMPLES)}")
+        case, notes = read_example(name)
         document = CaseDocument(case)
-        source = "example"
+        source = "example" if name == "paper" else f"example {name}"
     else:
         assert path is not None
         document, notes = read_any(path)
@@ -62,20 +78,29 @@ def load_document(path: str | None, example: bool) -> CaseDocument:
         source = path
     for note in notes:
         print(f"otm: warning: {source}: {note}", file=sys.stderr)
-    if case.uncertainty is not None:
+    if case.uncertainty is not None or any(e.uncertainty for e in case.others):
         # Every command checks the block, the application only marks it (to be fixed there).
         from otm.core.analysis.uncertainty import specs_of
 
-        try:
-            specs_of(case)
-        except CaseError as exc:
-            raise CaseError(exc.problems, source) from None
+        for i in range(occupant_count(case)):
+            view = for_occupant(case, i)
+            if view.uncertainty is None:
+                continue
+            try:
+                specs_of(view)
+            except CaseError as exc:
+                named = exc.problems if not case.others else [
+                    Problem(f"occupants[{i}] ({occupant_label(case, i)}): {p.where}",
+                            p.message, p.row, p.field) for p in exc.problems]
+                raise CaseError(named, source) from None
     return document
 
 
 def source_name(args: argparse.Namespace) -> str:
-    """How warnings name the case: its file, or "example"."""
-    return "example" if args.example else str(args.case)
+    """How warnings name the case: its file, or "example" (and its name)."""
+    if args.example:
+        return "example" if args.example in (True, "paper") else f"example {args.example}"
+    return str(args.case)
 
 
 def warn_implausible(result: Result, source: str) -> None:
@@ -86,9 +111,17 @@ def warn_implausible(result: Result, source: str) -> None:
 
 def warn_if_solvable(case: Case, source: str) -> None:
     """:func:`warn_implausible` for a case that validates (one that does not
-    is the command's own error to report, or not)."""
+    is the command's own error to report, or not), for each of its occupants."""
     if not validate(case):
-        warn_implausible(solve(case), source)
+        warn_occupants(case, solve_occupants(case), source)
+
+
+def warn_occupants(case: Case, results: Sequence[Result], source: str) -> None:
+    """:func:`warn_implausible` for each occupant's result, named by the occupant
+    in a case of several."""
+    for i, result in enumerate(results):
+        named = f"{source} (occupant {occupant_label(case, i)})" if case.others else source
+        warn_implausible(result, named)
 
 
 def describe_error(exc: CaseError) -> str:
@@ -214,9 +247,11 @@ class ProgressLine:
 
 
 def _case_arguments(command: argparse.ArgumentParser) -> None:
-    """CASE or --example, which every command that reads a case takes."""
+    """CASE or --example [NAME], which every command that reads a case takes."""
     command.add_argument("case", nargs="?", metavar="CASE", help="a .otm or .xlsx case")
-    command.add_argument("--example", action="store_true", help="use the bundled paper case")
+    command.add_argument("--example", nargs="?", const=True, default=False, metavar="NAME",
+                         help="use a bundled example: the paper case (default) or "
+                         f"{', '.join(name for name in EXAMPLES if name != 'paper')}")
 
 
 def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
@@ -268,6 +303,9 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
                        help="seed for reproducible draws (default: a new one, printed)")
     unc_p.add_argument("--json", action="store_true",
                        help="print one JSON object, SI units in the key names")
+    unc_p.add_argument("--occupant", metavar="NAME", default=None,
+                       help="the occupant whose ejection is drawn, in a case of several "
+                       "(default: the first)")
     unc_p.add_argument("--keep", metavar="OUT",
                        help="also write the case with this run kept in it to OUT (.otm or "
                        ".xlsx; CASE itself to add the run to it); the application shows it")
@@ -305,18 +343,32 @@ def run_uncertainty(args: argparse.Namespace) -> int:
 
     out = check_output(args.keep, "--keep", (".otm", ".xlsx")) if args.keep else None
     document = load_document(args.case, args.example)
-    case = document.case
+    index = chosen_occupant(document.case, args.occupant)
+    case = for_occupant(document.case, index)
+    name = occupant_label(document.case, index) if document.case.others else None
     warn_if_solvable(case, source_name(args))
     progress = ProgressLine()
     try:
         result = cli_run(case, args.draws, args.seed, progress=progress)
     finally:
         progress.close()
-    sys.stdout.write(cli_text(case, result, args.json))
+    sys.stdout.write(cli_text(case, result, args.json, name))
     if out is not None:
         kept = document.with_run(result)
         write_output(out, lambda: save_document(kept, out))
     return 0
+
+
+def chosen_occupant(case: Case, name: str | None) -> int:
+    """The index of the occupant ``--occupant NAME`` names (the first without one)."""
+    if name is None:
+        return 0
+    try:
+        return occupant_index(case, name)
+    except KeyError:
+        names = ", ".join(occupant_label(case, i) for i in range(occupant_count(case)))
+        raise UsageError(f"--occupant {name}: the case has no occupant of that name; its "
+                         f"occupants are {names}") from None
 
 
 def run_convert(args: argparse.Namespace) -> int:
@@ -330,7 +382,7 @@ def run_convert(args: argparse.Namespace) -> int:
         from otm.core.files.workbook import write_workbook
 
         result = solve(case)
-        warn_implausible(result, source_name(args))
+        warn_occupants(case, solve_occupants(case), source_name(args))
         write_output(out, lambda: write_workbook(case, result, out, document.kept_run))
     else:
         warn_if_solvable(case, source_name(args))
@@ -417,8 +469,9 @@ def run_report(args: argparse.Namespace) -> int:
     out = check_output(args.output, "-o", (".pdf",))
     document = load_document(args.case, args.example)
     case = document.case
-    result = solve(case)  # a case that cannot be solved is a user error before any Qt starts
-    warn_implausible(result, source_name(args))
+    results = solve_occupants(case)  # a case that cannot be solved: a user error before Qt
+    result = results[0]
+    warn_occupants(case, results, source_name(args))
     from otm.gui.paper import paper_for_units
     from otm.gui.report import write_pdf
 
@@ -433,7 +486,16 @@ def run_solve(args: argparse.Namespace) -> int:
     from otm.core.files.jsonout import dumps, result_to_json
     from otm.core.files.text import solve_report
 
-    result = solve(load(args.case, args.example))
+    case = load(args.case, args.example)
+    if case.others:
+        from otm.core.files.occupants_out import occupants_report, occupants_to_json
+
+        results = solve_occupants(case)
+        warn_occupants(case, results, source_name(args))
+        sys.stdout.write(dumps(occupants_to_json(case, results)) + "\n" if args.json
+                         else occupants_report(case, results))
+        return 0
+    result = solve(case)
     warn_implausible(result, source_name(args))
     if args.json:
         sys.stdout.write(dumps(result_to_json(result)) + "\n")

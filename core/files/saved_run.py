@@ -41,6 +41,7 @@ from ..analysis.run_result import Cluster, Percentiles, UncertaintyResult
 from ..analysis.uncertainty import STATISTICS, cluster_to_json
 from ..model.case import Case
 from ..model.case_dict import inputs_digest
+from ..model.occupants import for_occupant, occupant_count
 
 FIELD: Final = "uncertainty_results"
 """The case file's key of the record."""
@@ -54,8 +55,20 @@ class RecordError(ValueError):
 
 # The inputs a run was made on ------------------------------------------------------
 def is_current(run: UncertaintyResult | None, case: Case) -> bool:
-    """True when ``run`` was made on the inputs of ``case`` as they are now."""
-    return run is not None and run.inputs == inputs_digest(case)
+    """True when ``run`` was made on the inputs of ``case`` as they are now (for a
+    case of several occupants: on one occupant's, :func:`run_occupant`)."""
+    return run_occupant(run, case) is not None
+
+
+def run_occupant(run: UncertaintyResult | None, case: Case) -> int | None:
+    """The occupant of ``case`` whose inputs (:func:`~otm.core.model.occupants.for_occupant`)
+    ``run`` was made on as they are now; None if none (or no run)."""
+    if run is None:
+        return None
+    for i in range(occupant_count(case)):
+        if run.inputs == inputs_digest(for_occupant(case, i)):
+            return i
+    return None
 
 
 # Writing -------------------------------------------------------------------------

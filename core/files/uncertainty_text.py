@@ -27,10 +27,17 @@ def run_cli(case: Case, draws: int, seed: int | None = None, as_json: bool = Fal
     return cli_text(case, cli_run(case, draws, seed, block), as_json)
 
 
-def cli_text(case: Case, result: UncertaintyResult, as_json: bool = False) -> str:
-    """What ``otm uncertainty`` prints of ``result``: text, or JSON (SI)."""
+def cli_text(case: Case, result: UncertaintyResult, as_json: bool = False,
+             occupant: str | None = None) -> str:
+    """What ``otm uncertainty`` prints of ``result``: text, or JSON (SI).
+    ``occupant`` names the occupant drawn, in a case of several (JSON: its
+    ``occupant`` key)."""
     if as_json:
-        return dumps(uncertainty_to_json(result)) + "\n"
-    lines = [case.title or "(untitled case)", "", uncertainty_report(result)]
+        data = uncertainty_to_json(result)
+        return dumps(data if occupant is None else {"occupant": occupant, **data}) + "\n"
+    title = case.title or "(untitled case)"
+    if occupant is not None:
+        title += f"\nOccupant {occupant}"
+    lines = [title, "", uncertainty_report(result)]
     lines.append("Nominal case, " + baseline_candidates(case).summary + ".\n")
     return "\n".join(lines)

@@ -6,6 +6,7 @@ key of the ``.otm`` file with its label, the quantity of its value and a note).
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from typing import Literal
@@ -121,13 +122,31 @@ _UNCERTAINTY = _Param("Uncertainty", "json", note="JSON, in the case's units "
 _KNOWN_KEYS = [*_PARAMS, "uncertainty", "templates"]
 
 
+_OCCUPANT_KEY = re.compile(r"occupants\[(\d{1,6})\]\.(.+)")
+_NAME = _Param("Occupant's name", "text", note="each occupant's own")
+
+
+def occupant_key(key: str) -> tuple[int | None, str]:
+    """A Case-sheet key split into its occupant (``occupants[1].rest.x``: 1,
+    ``rest.x``) and the key within it; (None, key) for a key of no occupant."""
+    found = _OCCUPANT_KEY.fullmatch(key)
+    return (int(found[1]), found[2]) if found else (None, key)
+
+
 def _known_key(key: str) -> bool:
     """Whether a Case-sheet key is one a .otm file has (or an uncertainty entry)."""
+    index, inner = occupant_key(key)
+    if index is not None:
+        return inner == "name" or inner.startswith("uncertainty.") or (
+            inner in _PARAMS and inner.split(".")[0] in ("occupant", "slide", "rest"))
     return key in _PARAMS or key in ("uncertainty", "templates") or \
         key.startswith("uncertainty.")
 
 
 def _param(key: str) -> _Param | None:
+    index, key = occupant_key(key)
+    if index is not None and key == "name":
+        return _NAME
     if key == "uncertainty" or key.startswith("uncertainty."):
         return _UNCERTAINTY
     return _PARAMS.get(key)
@@ -147,6 +166,23 @@ def case_items(case: Case) -> list[tuple[str, object]]:
         if key == "uncertainty":
             if not value:
                 items.append(("uncertainty", json.dumps(value)))
+            items += [(f"uncertainty.{name}", json.dumps(spec, ensure_ascii=False))
+                      for name, spec in value.items()]
+        elif key == "occupants":
+            for i, entry in enumerate(value):
+                items += [(f"occupants[{i}].{k}", v) for k, v in _entry_items(entry)]
+        elif isinstance(value, dict):
+            items += [(f"{key}.{name}", item) for name, item in value.items()]
+        else:
+            items.append((key, value))
+    return items
+
+
+def _entry_items(entry: dict[str, object]) -> list[tuple[str, object]]:
+    """The rows of one entry of the ``occupants`` list, keys within the entry."""
+    items: list[tuple[str, object]] = []
+    for key, value in entry.items():
+        if key == "uncertainty" and isinstance(value, dict):
             items += [(f"uncertainty.{name}", json.dumps(spec, ensure_ascii=False))
                       for name, spec in value.items()]
         elif isinstance(value, dict):

@@ -38,6 +38,7 @@ from ..model.units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
 from ..model.vehicle import trip_speed
 from .case_json import case_from_dict
 from .document import CaseDocument
+from .occupant_json import MAX_OCCUPANTS
 from .saved_run import RecordError
 from .workbook_layout import (
     _KNOWN_KEYS,
@@ -49,6 +50,7 @@ from .workbook_layout import (
     SHEET_TEMPLATES,
     _known_key,
     _param,
+    occupant_key,
 )
 from .workbook_open import _EMPTY, _Book, _Cell, _open
 from .workbook_run import (
@@ -556,6 +558,10 @@ def _read_params(sheet: str, rows: Sequence[Sequence[_Cell]]) -> _Params:
             values[key] = got
     data = params.data
     for key, value in values.items():
+        index, inner = occupant_key(key)
+        if index is not None:
+            _occupant_value(data, index, inner, value, params.cells[key], params)
+            continue
         section, _, rest = key.partition(".")
         if key == "uncertainty":
             data["uncertainty"] = {**(value if isinstance(value, dict) else {}),
@@ -573,6 +579,25 @@ def _read_params(sheet: str, rows: Sequence[Sequence[_Cell]]) -> _Params:
         else:
             data[key] = value
     return params
+
+
+def _occupant_value(data: dict[str, Any], index: int, key: str, value: object, where: str,
+                    params: _Params) -> None:
+    """Put the Case sheet's value of ``occupants[index].key`` into the file's data."""
+    if index >= MAX_OCCUPANTS:
+        params.problems.append(Problem(where, f"occupants[{index}]: a case may hold at most "
+                                       f"{MAX_OCCUPANTS} occupants (numbered from 0)"))
+        return
+    entries = data.setdefault("occupants", [])
+    while len(entries) <= index:
+        entries.append({})
+    section, _, rest = key.partition(".")
+    if section == "uncertainty":
+        entries[index].setdefault("uncertainty", {})[rest] = value
+    elif rest:
+        entries[index].setdefault(section, {})[rest] = value
+    else:
+        entries[index][key] = value
 
 
 class _Omit:
@@ -769,7 +794,8 @@ def _at_cell(p: Problem, params: _Params, table: _Table | None) -> Problem:
         return Problem(f"{table.sheet}!A{table.header_row}", str(p))
     section = p.where.split(".")[0]
     for key, where in params.cells.items():
-        if key.split(".")[0] == section and section in _SECTIONS:
+        if key.split(".")[0] == section and (section in _SECTIONS or
+                                             section.startswith("occupants[")):
             return Problem(where, str(p), p.row, p.field)
     return Problem(SHEET_CASE, str(p), p.row, p.field)
 

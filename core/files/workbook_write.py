@@ -25,6 +25,7 @@ from openpyxl.worksheet.datavalidation import DataValidation
 from ..analysis.run_result import UncertaintyResult
 from ..model.case import Case, CaseError, Problem
 from ..model.case_dict import case_to_dict
+from ..model.occupants import for_occupant, occupant_count, occupant_label
 from ..model.result import Result
 from ..model.solutions import solve
 from ..model.units import UNIT_NAMES, Quantity, unit_system
@@ -44,6 +45,7 @@ from .workbook_layout import (
     case_items,
     input_format,
     number_format,
+    occupant_key,
     program_version,
 )
 from .workbook_run import (
@@ -134,6 +136,8 @@ class _Writer:
         self._case_sheet(book.create_sheet(SHEET_CASE))
         self._templates_sheet(book.create_sheet(SHEET_TEMPLATES))
         self._solutions_sheet(book.create_sheet(SHEET_SOLUTIONS))
+        for i in range(1, occupant_count(self.case)):
+            self._occupant_solutions(book.create_sheet(occupant_sheet_name(self.case, i)), i)
         self._curves_sheet(book.create_sheet(SHEET_CURVES))
         run = self.kept_run
         if run is not None:
@@ -213,8 +217,11 @@ class _Writer:
         for i, (key, value) in enumerate(case_items(self.case)):
             row = HEADER_ROW + 1 + i
             spec = _param(key) or _Param(key, "text")
-            label = spec.label if not key.startswith("uncertainty.") else \
-                f"Uncertainty of {key.removeprefix('uncertainty.')}"
+            index, inner = occupant_key(key)
+            label = spec.label if not inner.startswith("uncertainty.") else \
+                f"Uncertainty of {inner.removeprefix('uncertainty.')}"
+            if index is not None and index < occupant_count(self.case):
+                label = f"{occupant_label(self.case, index)}: {label}"
             self.text(ws, row, 1, label)
             cell = self.value(ws, row, 2, value)
             cell.fill = _INPUT_FILL
@@ -302,15 +309,28 @@ class _Writer:
         for k, problem in enumerate(self.unsolved[:20], 1):
             self.text(ws, row + k, 1, str(problem))
 
-    def _solutions_sheet(self, ws: Any) -> None:
-        case, result, system = self.case, self.result, self.system
+    def _occupant_solutions(self, ws: Any, index: int) -> None:
+        """Table 2 of occupant ``index`` (from 1) of a case of several."""
+        view = for_occupant(self.case, index)
+        try:
+            result: Result | None = solve(view)
+        except CaseError:
+            result = None
+        self._solutions_sheet(ws, view, result)
+
+    def _solutions_sheet(self, ws: Any, case: Case | None = None,
+                         result: Result | None = None) -> None:
+        if case is None:
+            case, result = self.case, self.result
+        system = self.system
         length = system.label("length")
         n = len(result.solutions) if result is not None else 0
 
         def show(value: float) -> str:
             return f"{system.from_si(value, 'length'):.1f}"
 
-        self.title_block(ws, f"Table 2: ejection solutions ({n}; point of rest "
+        whose = f", occupant {case.occupant_name}" if self.case.others else ""
+        self.title_block(ws, f"Table 2{whose}: ejection solutions ({n}; point of rest "
                          f"({show(case.rest.x)}, {show(case.rest.y)}) {length}, tolerance "
                          f"{show(case.rest.tolerance)} {length}, μ_slide "
                          f"{case.slide.mu_min:g}–{case.slide.mu_max:g})")
@@ -402,6 +422,13 @@ class _Writer:
             line.smooth = False
             chart.series.append(line)
         return chart
+
+
+def occupant_sheet_name(case: Case, index: int) -> str:
+    """The name of occupant ``index``'s Solutions sheet (from the second occupant):
+    "Solutions NAME", at most 31 characters, none of those a sheet name cannot hold."""
+    name = re.sub(r"[\[\]:*?/\\']", "_", occupant_label(case, index))
+    return f"{SHEET_SOLUTIONS} {index + 1} {name}"[:31].rstrip()
 
 
 def curve_samples(admissible: Sequence[bool] | Any, most: int = MAX_CURVE_ROWS) -> list[int]:
