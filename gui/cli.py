@@ -470,7 +470,7 @@ def run_report(args: argparse.Namespace) -> int:
     document = load_document(args.case, args.example)
     case = document.case
     results = solve_occupants(case)  # a case that cannot be solved: a user error before Qt
-    result = results[0]
+    result = results[0] if not case.others else solve(case)  # the report's own: the whole case
     warn_occupants(case, results, source_name(args))
     from otm.gui.paper import paper_for_units
     from otm.gui.report import write_pdf

@@ -7,6 +7,7 @@ audit (:mod:`.method`) in their own modules."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable, Sequence
 from datetime import datetime
@@ -32,6 +33,7 @@ from otm.core.files.tables import (
     template_columns,
 )
 from otm.core.files.text import direction_name
+from otm.core.model.occupants import for_occupant, occupant_count, occupant_label
 from otm.core.model.result import Ejection, Minimum
 from otm.core.model.scene import Scene
 from otm.core.model.units import Quantity, UnitSystem, tidy, unit_system
@@ -39,6 +41,7 @@ from otm.core.model.units import Quantity, UnitSystem, tidy, unit_system
 from .charts import Chart, Mark, Series, Span
 from .method import audit_section, method_section
 from .monte_carlo import uncertainty_section
+from .occupants import occupant_section
 from .scene_page import scene_section
 from .scene_views import views_section
 from .section_parts import near_misses, plural, side_by_side
@@ -145,6 +148,12 @@ class Report:
         self.title = case.title.strip() or "(untitled case)"
         self._blocks: list[Block] | None = None
         self._layouts: dict[tuple[float, float], PageSet] = {}
+
+    def other_occupants(self) -> list[tuple[str, Report]]:
+        """The report of each further occupant of a case of several, by name."""
+        return [(occupant_label(self.case, i), Report(for_occupant(self.case, i),
+                                                      when=self.when))
+                for i in range(1, occupant_count(self.case))]
 
     # Formatting helpers
     def unit(self, quantity: Quantity) -> str:
@@ -304,6 +313,8 @@ def build_blocks(report: Report) -> list[Block]:
     blocks += [PageBreak(), *plots_section(report)]
     blocks += [PageBreak(), *solutions_section(report)]
     blocks += views_section(report)
+    for name, other in report.other_occupants():
+        blocks += [PageBreak(), *occupant_section(other, name, solutions_section(other))]
     blocks += uncertainty_section(report)
     blocks += [PageBreak(), *method_section(report)]
     blocks += audit_section(report)
@@ -496,7 +507,8 @@ def template_inputs_exact(report: Report) -> bool:
 def inputs_section(report: Report) -> list[Block]:
     """Every input of the case, as the case holds it, in its units."""
     case, s = report.case, report.system
-    data = case_to_dict(case)
+    # The first occupant's inputs (the others' are in their own parts of the report).
+    data = case_to_dict(dataclasses.replace(case, others=(), occupant_name=""))
     veh, occ = data["vehicle"], data["occupant"]
     length, rate = s.label("length"), s.label("rate")
     res = report.result
@@ -539,7 +551,8 @@ def inputs_section(report: Report) -> list[Block]:
         ("fore–aft speed in the vehicle", "χ̇", held_text(occ["chi_dot"]), s.label("speed")),
         ("travel to the portal (Eq 30)", "γ", held_text(occ["gamma"]), length),
         ("portal", "", f"{o.portal} side (Eq {27 if o.portal == 'leading' else 28})", ""),
-    ]), caption="Occupant", zebra=False, keep=True)
+    ]), caption="Occupant" if not case.others else f"Occupant {occupant_label(case, 0)}",
+        zebra=False, keep=True)
     slide = Table(KV_COLS, _kv_rows([
         ("least occupant–ground friction", "μ_min", held_text(data["slide"]["mu_min"]), ""),
         ("greatest occupant–ground friction", "μ_max", held_text(data["slide"]["mu_max"]),
@@ -549,7 +562,8 @@ def inputs_section(report: Report) -> list[Block]:
         ("along the road", "x", held_text(data["rest"]["x"]), length),
         ("to the left", "y", held_text(data["rest"]["y"]), length),
         ("match tolerance", "", held_text(data["rest"]["tolerance"]), length),
-    ]), caption="Occupant's point of rest", zebra=False, keep=True)
+    ]), caption="Occupant's point of rest" if not case.others else
+        f"Occupant {occupant_label(case, 0)}'s point of rest", zebra=False, keep=True)
     out: list[Block] = [
         Anchor("inputs"), heading("Inputs", before=0.0),
         Paragraph(f"{units}; angles in degrees; roll angles in roll numbers (1 roll = 360°, "
@@ -706,7 +720,9 @@ def solutions_section(report: Report) -> list[Block]:
     """Table 2 with every column, the near misses, the candidates and the bands."""
     res, case, s = report.result, report.case, report.system
     out: list[Block] = [
-        Anchor("table2"), heading("Ejection solutions (Table 2)", before=0.0),
+        Anchor("table2"), heading("Ejection solutions (Table 2)" if not case.others else
+                                  f"Occupant {occupant_label(case, 0)}: ejection solutions "
+                                  "(Table 2)", before=0.0),
         Paragraph(f"Point of rest {report.point(case.rest.x, case.rest.y)}, tolerance "
                   f"{report.show(case.rest.tolerance, 'length', 1, True)}, occupant–ground "
                   f"friction μ_slide from {case.slide.mu_min:g} to {case.slide.mu_max:g}."),

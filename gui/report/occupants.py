@@ -1,0 +1,50 @@
+"""The report's part for each further occupant of a case of several: its
+Table 2 (with its near misses, candidates and bands) under its name, its seat
+and portal, and the top and side views of each of its solutions.
+
+The first occupant is the report's own case; each further one is reported
+from its single-occupant case (:func:`otm.core.model.occupants.for_occupant`),
+solved on its own.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from otm.core.files.tables import format_number
+
+from .scene_views import ejection_page
+from .typeset import SMALL, Anchor, Block, PageBreak, Paragraph, heading
+
+if TYPE_CHECKING:
+    from .sections import Report
+
+
+def seat_sentence(report: Report, name: str) -> str:
+    """The occupant's seat, portal and slide, in the case's units."""
+    o = report.case.occupant
+    return (f"Occupant {name}: seat χ = {report.show(o.chi, 'length', 2, True)} fore–aft "
+            f"from the CG, {report.show(o.lateral, 'length', 2, True)} to the left and "
+            f"{report.show(o.height, 'length', 2, True)} above it; γ = "
+            f"{report.show(o.gamma, 'length', 2, True)} to the {o.portal} portal, χ̇ = "
+            f"{report.show(o.chi_dot, 'speed', 2, True)}.")
+
+
+def occupant_section(report: Report, name: str, solutions: Sequence[Block]) -> list[Block]:
+    """One further occupant's part: ``solutions`` (its Table 2 section, as the
+    report's own) under its name, then a page per solution with its views."""
+    body = [b for b in solutions if not isinstance(b, Anchor)]
+    if body and isinstance(body[0], Paragraph):
+        body = body[1:]  # the section's heading, named for this occupant below
+    out: list[Block] = [
+        heading(f"Occupant {name}: ejection solutions (Table 2)", before=0.0),
+        Paragraph(seat_sentence(report, name), SMALL),
+        *body,
+    ]
+    for i, e in enumerate(report.result.solutions, 1):
+        rolls = format_number(abs(e.roll_number), 3)
+        out += [PageBreak(), *ejection_page(
+            report, e, f"Occupant {name}, solution {i}: ejection at {rolls} rolls "
+            f"(t = {format_number(e.t, 4)} s)", f"occupant {name}, solution {i}")]
+    return out

@@ -1,0 +1,54 @@
+"""The report of a case of several occupants: each occupant's Table 2 under its
+name and a page of views per solution, read back from the PDF with pdftotext."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from otm.core.files.casefile import read_example
+from otm.core.model.occupants import solve_occupants
+from otm.gui.cli import main
+
+pytestmark = pytest.mark.skipif(shutil.which("pdftotext") is None, reason="needs poppler")
+
+
+def pdf_text(path: Path) -> str:
+    done = subprocess.run(["pdftotext", "-layout", str(path), "-"], capture_output=True,
+                          text=True, check=True)
+    return done.stdout
+
+
+@pytest.fixture(scope="module")
+def two_text(tmp_path_factory: pytest.TempPathFactory) -> str:
+    out = tmp_path_factory.mktemp("report") / "two.pdf"
+    assert main(["report", "--example", "two-occupants", "-o", str(out)]) == 0
+    return pdf_text(out)
+
+
+def test_each_occupant_has_its_table_2_under_its_name(two_text: str) -> None:
+    first = two_text.index("Occupant 3L: ejection solutions (Table 2)")
+    second = two_text.index("Occupant 2L: ejection solutions (Table 2)")
+    assert first < second
+    assert two_text.count("Table 2: ejection solutions") == 2
+    assert "(292.0, -15.5) ft" in two_text[second:]
+    assert "2.50 ft to the left and 2.00 ft above it" in two_text[second:]
+
+
+def test_each_solution_of_the_second_occupant_has_its_views(two_text: str) -> None:
+    results = solve_occupants(read_example("two-occupants")[0])
+    for i, s in enumerate(results[1].solutions, 1):
+        assert f"Occupant 2L, solution {i}: ejection at {abs(s.roll_number):.3f} rolls" in \
+            two_text
+    assert "Occupant 3L's point of rest" in two_text  # the first occupant's inputs named
+
+
+def test_a_one_occupant_report_names_no_occupant(tmp_path: Path) -> None:
+    out = tmp_path / "paper.pdf"
+    assert main(["report", "--example", "-o", str(out)]) == 0
+    text = pdf_text(out)
+    assert "Occupant 3L" not in text
+    assert "Ejection solutions (Table 2)" in text
