@@ -13,6 +13,12 @@ the views keep showing the last good result, marked stale.
 A case opened from a file that holds problems shows the file's own problems
 (``"abc" is not a number``) until it is edited; a field the file got wrong
 keeps the file's message until it is changed.
+
+A case may hold several occupants. The document keeps the whole case
+(:attr:`Document.whole_case`, what is saved) and the selected occupant; what
+the views see as :attr:`Document.case` is that occupant's single-occupant
+case (:func:`otm.core.model.occupants.for_occupant`), and an edit of it is put
+back into the whole case as one undoable step.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 from otm.core import Case, CaseDocument, Problem, Result, validate
 from otm.core.analysis.uncertainty import UncertaintyResult
 from otm.core.model.edit import get_field, set_field
+from otm.core.model.occupants import for_occupant, occupant_count, with_occupant
 from otm.core.model.scene import Scene
 
 from .solver import Solver
@@ -66,11 +73,15 @@ class CaseChange(QUndoCommand):
 
     def __init__(self, document: Document, before: CaseDocument, after: CaseDocument,
                  text: str, merge_key: str | None = None, before_drafts: Drafts | None = None,
-                 after_drafts: Drafts | None = None) -> None:
+                 after_drafts: Drafts | None = None, occupants: tuple[int, int] | None = None
+                 ) -> None:
         super().__init__(text)
         self.document = document
         self.before = before
         self.after = after
+        # The occupant selected before and after: undo and redo show the one edited.
+        index = document.occupant
+        self.before_index, self.after_index = occupants or (index, index)
         self.before_drafts = dict(before_drafts or {})
         self.after_drafts = dict(after_drafts or {})
         self.merge_key = merge_key
@@ -82,18 +93,19 @@ class CaseChange(QUndoCommand):
     def mergeWith(self, other: QUndoCommand) -> bool:  # noqa: N802 (Qt's name)
         if not isinstance(other, CaseChange) or other.merge_key != self.merge_key:
             return False
-        if other.stamp - self.stamp > self.MERGE_WINDOW:
+        if other.stamp - self.stamp > self.MERGE_WINDOW or other.before_index != self.after_index:
             return False
         self.after = other.after
+        self.after_index = other.after_index
         self.after_drafts = other.after_drafts
         self.stamp = other.stamp
         return True
 
     def redo(self) -> None:
-        self.document._set_record(self.after, self.after_drafts)
+        self.document._set_record(self.after, self.after_drafts, self.after_index)
 
     def undo(self) -> None:
-        self.document._set_record(self.before, self.before_drafts)
+        self.document._set_record(self.before, self.before_drafts, self.before_index)
 
 
 class Document(QObject):
@@ -113,6 +125,7 @@ class Document(QObject):
     """
 
     case_changed = Signal(object)
+    occupant_changed = Signal(int)
     scene_changed = Signal(object)
     result_changed = Signal(object)
     problems_changed = Signal(list)
@@ -124,7 +137,9 @@ class Document(QObject):
                  parent: QObject | None = None, problems: list[Problem] | None = None,
                  kept_run: UncertaintyResult | None = None, scene: Scene | None = None) -> None:
         super().__init__(parent)
-        self._case = case
+        self._whole = case
+        self._index = 0
+        self._case = for_occupant(case, 0) if case.others else case
         self._kept_run = kept_run
         self._scene = scene or Scene()
         self._saved = CaseDocument(case, kept_run, self._scene)  # as last read or written
@@ -145,8 +160,49 @@ class Document(QObject):
     # The case ------------------------------------------------------------
     @property
     def case(self) -> Case:
-        """The case as edited (it may have problems)."""
+        """The selected occupant's case as edited (it may have problems): for a case
+        of one occupant, the whole case."""
         return self._case
+
+    @property
+    def whole_case(self) -> Case:
+        """The whole case, every occupant (what is saved)."""
+        return self._whole
+
+    @property
+    def occupant(self) -> int:
+        """The index of the selected occupant (0 for the first)."""
+        return self._index
+
+    def select_occupant(self, index: int) -> None:
+        """Show occupant ``index`` (no edit: the case is not marked modified)."""
+        index = max(0, min(index, occupant_count(self._whole) - 1))
+        if index != self._index:
+            self._show(self._whole, index)
+            self.case_changed.emit(self._case)
+            self._refresh()
+
+    def edit_whole(self, after: Case, text: str, select: int | None = None) -> None:
+        """Make ``after`` the whole case (an occupant added, renamed, removed) as one
+        undoable step called ``text``, then show occupant ``select`` (default: the
+        one shown, or the last if it is gone)."""
+        index = self._index if select is None else select
+        index = max(0, min(index, occupant_count(after) - 1))
+        if after == self._whole and index == self._index:
+            return
+        self.undo_stack.push(CaseChange(self, self.record, self.record.with_case(after), text,
+                                        before_drafts=self._drafts, after_drafts=self._drafts,
+                                        occupants=(self._index, index)))
+
+    def _show(self, whole: Case, index: int) -> None:
+        """Hold ``whole`` with occupant ``index`` shown (its view made once)."""
+        index = max(0, min(index, occupant_count(whole) - 1))
+        if whole is not self._whole or index != self._index or self._case is None:
+            self._case = for_occupant(whole, index) if whole.others else whole
+        self._whole = whole
+        if index != self._index:
+            self._index = index
+            self.occupant_changed.emit(index)
 
     @property
     def kept_run(self) -> UncertaintyResult | None:
@@ -160,8 +216,8 @@ class Document(QObject):
 
     @property
     def record(self) -> CaseDocument:
-        """The case, its kept run and its scene, as a file holds them."""
-        return CaseDocument(self._case, self._kept_run, self._scene)
+        """The whole case, its kept run and its scene, as a file holds them."""
+        return CaseDocument(self._whole, self._kept_run, self._scene)
 
     @property
     def result(self) -> Result | None:
@@ -202,7 +258,9 @@ class Document(QObject):
             drafts = {k: v for k, v in self._drafts.items() if k[0] < len(after.templates)}
         if after == self._case and dict(drafts) == self._drafts:
             return
-        self.undo_stack.push(CaseChange(self, self.record, self.record.with_case(after), text,
+        whole = after if not self._whole.others else with_occupant(self._whole, self._index,
+                                                                    after)
+        self.undo_stack.push(CaseChange(self, self.record, self.record.with_case(whole), text,
                                         merge_key, self._drafts, drafts))
 
     def keep_run(self, run: UncertaintyResult) -> None:
@@ -237,12 +295,15 @@ class Document(QObject):
         self._path = path
         self._read = (case, list(problems)) if problems else None
         self._saved = CaseDocument(case, kept_run, scene or Scene())
-        self._set_record(self._saved, {})
+        self._set_record(self._saved, {}, 0)
         self.undo_stack.setClean()
         self.path_changed.emit(path)
 
-    def _set_record(self, record: CaseDocument, drafts: Drafts) -> None:
-        same_case = record.case is self._case and dict(drafts) == self._drafts
+    def _set_record(self, record: CaseDocument, drafts: Drafts, index: int | None = None
+                    ) -> None:
+        index = self._index if index is None else index
+        same_case = record.case is self._whole and dict(drafts) == self._drafts \
+            and index == self._index
         new_scene = record.scene != self._scene
         self._scene = record.scene
         if new_scene:
@@ -251,8 +312,8 @@ class Document(QObject):
             return  # the scene alone changed
         self._drafts = dict(drafts)
         self._kept_run = record.kept_run
-        self._case = record.case
-        self.case_changed.emit(record.case)
+        self._show(record.case, index)
+        self.case_changed.emit(self._case)
         if not same_case:  # the same case and drafts have the same problems and result
             self._refresh()
 
@@ -299,10 +360,10 @@ class Document(QObject):
                 or record.scene != self._scene:
             return True
         saved = record.case
-        if self._case.units == saved.units:
-            return self._case != saved
+        if self._whole.units == saved.units:
+            return self._whole != saved
         try:  # the uncertainty block is kept in the case's units: shown in the file's
-            return set_field(self._case, "units", saved.units) != saved
+            return set_field(self._whole, "units", saved.units) != saved
         except (KeyError, ValueError):
             return True
 
@@ -329,7 +390,12 @@ class Document(QObject):
         if self._read is None:
             return validate(self._case)
         read, from_file = self._read
-        if self._case is read:
+        if read.others:  # the shown occupant's problems, named as in a one-occupant case
+            from_file = _occupant_problems(from_file, self._index)
+            if self._whole is read:
+                return from_file
+            read = for_occupant(read, min(self._index, occupant_count(read) - 1))
+        elif self._case is read:
             return list(from_file)
         by_place = {p.where: p for p in from_file if p.row is None}
         return [p if p.where not in by_place or not _same_field(read, self._case, p.where)
@@ -349,6 +415,19 @@ class Document(QObject):
         self._stale = True
         self.problems_changed.emit(self.problems)
         self.refreshed.emit()
+
+
+def _occupant_problems(problems: list[Problem], index: int) -> list[Problem]:
+    """The problems of a file of several occupants that concern occupant ``index``
+    or what every occupant shares, named without the ``occupants[i].`` prefix."""
+    prefix = f"occupants[{index}]."
+    out = []
+    for p in problems:
+        if p.where.startswith(prefix):
+            out.append(Problem(p.where.removeprefix(prefix), p.message, p.row, p.field))
+        elif not p.where.startswith("occupants["):
+            out.append(p)
+    return out
 
 
 def _same_field(a: Case, b: Case, where: str) -> bool:

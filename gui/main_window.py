@@ -36,7 +36,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from otm.core import Case, CaseError, Problem, Result, save_document, solve
+from otm.core import Case, CaseError, Problem, Result, save_document, solve, validate
 from otm.core.analysis.plausibility import check
 from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.files.casefile import read_document_for_editing, read_example
@@ -50,6 +50,7 @@ from .autosave import Autosaver, default_folder
 from .busy import while_painting
 from .document import Document
 from .labels import SteadyLabel
+from .occupant_bar import OccupantBar
 from .paper import PAPERS, paper_for_units
 from .parameters import ParametersPanel
 from .plausibility import WARNING_COLOR, warnings_of
@@ -103,7 +104,14 @@ class MainWindow(QMainWindow):
         self.centre.setDocumentMode(True)
         self.centre.addTab(self.plots, "Plots")
         self.centre.addTab(self.scene, "Scene")
-        self.setCentralWidget(self.centre)
+        self.occupants = OccupantBar(self.document)
+        centre = QWidget()
+        column = QVBoxLayout(centre)
+        column.setContentsMargins(0, 0, 0, 0)
+        column.setSpacing(0)
+        column.addWidget(self.occupants)
+        column.addWidget(self.centre, 1)
+        self.setCentralWidget(centre)
         self._link_scene()
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks
                             | QMainWindow.DockOption.AllowTabbedDocks)
@@ -130,6 +138,8 @@ class MainWindow(QMainWindow):
         self._bands_shown: tuple[object, bool] = (None, False)
         self.document.case_changed.connect(self._on_case_changed_for_uncertainty)
         self._on_case_changed_for_uncertainty(self.document.case)
+        self._select_on_result = False
+        self.document.occupant_changed.connect(self._on_occupant_changed)
         self.document.result_changed.connect(self._on_result_changed)
         self.document.problems_changed.connect(self._on_problems_changed)
         self.document.path_changed.connect(self._update_title)
@@ -228,6 +238,9 @@ class MainWindow(QMainWindow):
         self.open_action = self._action("&Open…", self.open_file, QKeySequence.StandardKey.Open)
         self.example_action = self._action("Open &Example", self.open_example,
                                            tip="The paper's four-roll case")
+        self.example_two_action = self._action(
+            "Open Example with &Two Occupants", lambda: self.open_example("two-occupants"),
+            tip="The paper's rollover with two ejected occupants, 3L and 2L")
         self.save_action = self._action("&Save", self.save, QKeySequence.StandardKey.Save)
         self.save_as_action = self._action("Save &As…", self.save_as,
                                            QKeySequence.StandardKey.SaveAs)
@@ -252,7 +265,8 @@ class MainWindow(QMainWindow):
         self.scene_menu = SceneMenu(self.scene, self)
         self.recent_menu = QMenu("Open &Recent", self)
         self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
-        for a in (self.new_action, self.open_action, self.recent_menu, self.example_action, None,
+        for a in (self.new_action, self.open_action, self.recent_menu, self.example_action,
+                  self.example_two_action, None,
                   self.save_action, self.save_as_action, None, self.import_action,
                   self.export_action, self.scene_menu, None, self.preview_action, self.print_action,
                   self.pdf_action, self.paper_menu, None, self.quit_action):
@@ -303,10 +317,18 @@ class MainWindow(QMainWindow):
         self.setWindowTitle(f"{case.title or 'Untitled'} — {name}[*] — OTM")
         self.setWindowModified(self.document.modified)
 
+    def _on_occupant_changed(self, _index: int) -> None:
+        """Another occupant shown: its first solution is selected once it is solved."""
+        self.selection.clear()
+        self._select_on_result = True
+
     def _on_result_changed(self, result: Result) -> None:
         n = len(result.solutions)
         if self.selection.solution is not None and self.selection.solution >= n:
             self.selection.clear()
+        if self._select_on_result and result.case is self.document.case:
+            self._select_on_result = False
+            self._select_first_solution()
         self._show_status()
 
     def _on_problems_changed(self, problems: list) -> None:
@@ -394,9 +416,10 @@ class MainWindow(QMainWindow):
         if self._confirm_discard():
             self.load(new_case(self.document.case.units), None)
 
-    def open_example(self) -> None:
+    def open_example(self, name: str = "paper") -> None:
+        """Open a bundled example (by default the paper's case), unsaved."""
         if self._confirm_discard():
-            self.load(read_example()[0], None)
+            self.load(read_example(name)[0], None)
 
     def open_file(self) -> None:
         if not self._confirm_discard():
@@ -540,8 +563,7 @@ class MainWindow(QMainWindow):
         """Write the case and its results as a workbook (atomically)."""
         from otm.core.files.workbook import write_workbook
 
-        case, result = self.document.case, self.document.result
-        assert result is not None
+        case, result = self._whole_result()
         try:
             # A kept Monte Carlo run makes a workbook take seconds to write.
             while_painting(self, f"Writing “{path.name}”…",
@@ -552,14 +574,26 @@ class MainWindow(QMainWindow):
         self.statusBar().showMessage(f"Exported {path}", 4000)
         return True
 
+    def _whole_result(self) -> tuple[Case, Result]:
+        """The whole case (every occupant) and its result, which workbooks and
+        reports are made of: the shown result for a case of one occupant."""
+        document = self.document
+        result = document.result
+        assert result is not None
+        if not document.whole_case.others:
+            return document.case, result
+        return document.whole_case, solve(document.whole_case)
+
     def _can_report(self, what: str) -> bool:
-        """A workbook or report needs a solved, current case."""
-        if self.document.result is not None and not self.document.stale:
+        """A workbook or report needs a solved, current case (every occupant's)."""
+        others = validate(self.document.whole_case) if self.document.whole_case.others else []
+        if self.document.result is not None and not self.document.stale and not others:
             return True
         box = QMessageBox(QMessageBox.Icon.Warning, "OTM",
                           f"The case has problems; fix them before you {what}.",
                           parent=self)
-        box.setInformativeText("\n".join(str(p) for p in self.document.problems[:8]))
+        box.setInformativeText("\n".join(str(p) for p in
+                                         (self.document.problems or others)[:8]))
         box.open()
         self.last_error = box
         return False
@@ -578,8 +612,8 @@ class MainWindow(QMainWindow):
 
         QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
         try:
-            dialog = preview_dialog(self.document.case, self, paper=self.paper(),
-                                    result=self.document.result,
+            case, result = self._whole_result()
+            dialog = preview_dialog(case, self, paper=self.paper(), result=result,
                                     kept_run=self.document.kept_run,
                                     scene=self.document.scene)
             height = max(600, self.height() - 40)
@@ -599,9 +633,9 @@ class MainWindow(QMainWindow):
         printer = make_printer(self.paper())
         dialog = QPrintDialog(printer, self)
         if dialog.exec() == QDialog.DialogCode.Accepted:
-            print_report(Report(self.document.case, result=self.document.result,
-                                kept_run=self.document.kept_run, scene=self.document.scene),
-                         printer)
+            case, result = self._whole_result()
+            print_report(Report(case, result=result, kept_run=self.document.kept_run,
+                                scene=self.document.scene), printer)
 
     def export_pdf(self) -> None:
         if not self._can_report("export a report"):
@@ -618,9 +652,9 @@ class MainWindow(QMainWindow):
         from .report import write_pdf
 
         try:
-            write_pdf(self.document.case, path, paper=paper or self.paper(),
-                      result=self.document.result, kept_run=self.document.kept_run,
-                      scene=self.document.scene)
+            case, result = self._whole_result()
+            write_pdf(case, path, paper=paper or self.paper(), result=result,
+                      kept_run=self.document.kept_run, scene=self.document.scene)
         except (OSError, ValueError) as exc:
             self._error(f"“{path.name}” could not be written", exc)
             return False

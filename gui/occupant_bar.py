@@ -1,0 +1,188 @@
+"""The occupant bar above the plots: which of a case's occupants the window
+shows, their names, occupants added and removed, and a line per occupant
+with their solutions.
+
+The plots, Table 2, the trajectory views, the Case tab and the uncertainty
+panel show the selected occupant (:attr:`otm.gui.document.Document.case`);
+choosing another is no edit. Adding, renaming and removing an occupant are
+each one undoable step of the whole case.
+"""
+
+from __future__ import annotations
+
+from html import escape
+
+from PySide6.QtCore import QSignalBlocker, Qt, QTimer
+from PySide6.QtWidgets import (
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QPushButton,
+    QSizePolicy,
+    QVBoxLayout,
+    QWidget,
+)
+
+from otm.core import CaseError, Result, solve
+from otm.core.model.case import Case
+from otm.core.model.occupants import (
+    add_occupant,
+    for_occupant,
+    occupant_count,
+    occupant_label,
+    remove_occupant,
+    rename_occupant,
+)
+from otm.core.model.units import unit_system
+
+from .document import Document
+
+SUMMARY_DELAY_MS = 150
+"""How long after an edit the other occupants are solved for the summary [ms]:
+typing in a cell solves the shown occupant at once, the others once it pauses."""
+
+
+class OccupantBar(QWidget):
+    """Occupant selector, name field, Add and Remove, and the summary line."""
+
+    def __init__(self, document: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("occupantBar")
+        self.document = document
+        self.combo = QComboBox()
+        self.combo.setObjectName("occupantCombo")
+        self.combo.setToolTip("The occupant the plots, Table 2, the trajectory, the Case tab "
+                              "and the uncertainty panel show")
+        self.combo.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
+        self.name_edit = QLineEdit()
+        self.name_edit.setObjectName("occupantName")
+        self.name_edit.setPlaceholderText("name, such as 3L")
+        self.name_edit.setToolTip("The occupant's name; press Enter to rename")
+        self.name_edit.setMaximumWidth(140)
+        self.add_button = QPushButton("Add")
+        self.add_button.setToolTip("Add an occupant: a copy of the one shown, to edit")
+        self.remove_button = QPushButton("Remove")
+        self.remove_button.setToolTip("Remove the occupant shown (Undo brings them back)")
+        self.summary = QLabel()
+        self.summary.setObjectName("occupantSummary")
+        self.summary.setWordWrap(True)
+        self.summary.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.summary.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+
+        row = QHBoxLayout()
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(QLabel("Occupant"))
+        row.addWidget(self.combo)
+        row.addWidget(self.name_edit)
+        row.addWidget(self.add_button)
+        row.addWidget(self.remove_button)
+        row.addWidget(self.summary, 1)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(6, 2, 6, 2)
+        layout.addLayout(row)
+
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setInterval(SUMMARY_DELAY_MS)
+        self._timer.timeout.connect(self.update_summary)
+        self._summarised: tuple[Case, int] | None = None
+
+        self.combo.currentIndexChanged.connect(self._on_combo_changed)
+        self.name_edit.returnPressed.connect(self.rename)
+        self.add_button.clicked.connect(self.add)
+        self.remove_button.clicked.connect(self.remove)
+        document.case_changed.connect(self._on_case_changed)
+        document.result_changed.connect(lambda _: self._timer.start())
+        self._on_case_changed()
+        self.update_summary()
+
+    # Reacting to the document -------------------------------------------------
+    def _on_case_changed(self, *_: object) -> None:
+        whole, index = self.document.whole_case, self.document.occupant
+        labels = [occupant_label(whole, i) for i in range(occupant_count(whole))]
+        with QSignalBlocker(self.combo):
+            if [self.combo.itemText(i) for i in range(self.combo.count())] != labels:
+                self.combo.clear()
+                self.combo.addItems(labels)
+            self.combo.setCurrentIndex(index)
+        name = self.document.case.occupant_name
+        if self.name_edit.text() != name and not self.name_edit.hasFocus():
+            self.name_edit.setText(name)
+        self.remove_button.setEnabled(len(labels) > 1)
+        self._timer.start()
+
+    def _on_combo_changed(self, index: int) -> None:
+        if index >= 0:
+            self.document.select_occupant(index)
+            self.name_edit.setText(self.document.case.occupant_name)
+
+    # Edits ----------------------------------------------------------------------
+    def add(self) -> None:
+        """Add a copy of the shown occupant and show it."""
+        whole = self.document.whole_case
+        after = add_occupant(whole, like=self.document.occupant)
+        self.document.edit_whole(after, "Add occupant", select=occupant_count(after) - 1)
+
+    def remove(self) -> None:
+        """Remove the shown occupant (not the only one)."""
+        whole, index = self.document.whole_case, self.document.occupant
+        if occupant_count(whole) > 1:
+            self.document.edit_whole(remove_occupant(whole, index),
+                                     f"Remove occupant {occupant_label(whole, index)}",
+                                     select=max(0, index - 1))
+
+    def rename(self) -> None:
+        """Give the shown occupant the name typed in the name field."""
+        whole, index = self.document.whole_case, self.document.occupant
+        name = self.name_edit.text().strip()
+        if name != self.document.case.occupant_name:
+            self.document.edit_whole(rename_occupant(whole, index, name),
+                                     f"Rename occupant {occupant_label(whole, index)}")
+
+    # The summary ------------------------------------------------------------------
+    def results(self) -> list[Result | str]:
+        """Each occupant's result, or why it has none (its first problem)."""
+        whole, document = self.document.whole_case, self.document
+        out: list[Result | str] = []
+        for i in range(occupant_count(whole)):
+            shown = document.result
+            if i == document.occupant and shown is not None and shown.case is document.case:
+                out.append(shown)
+                continue
+            try:
+                out.append(solve(for_occupant(whole, i)))
+            except CaseError as exc:
+                out.append(f"{exc.problems[0].where}: {exc.problems[0].message}")
+        return out
+
+    def update_summary(self) -> None:
+        """One line per occupant: its solutions' roll numbers and times, or its problem."""
+        whole = self.document.whole_case
+        key = (whole, self.document.occupant)
+        if self._summarised is not None and self._summarised[0] is whole and \
+                self._summarised[1] == key[1] and self.summary.text():
+            return
+        self._summarised = key
+        if not whole.others:
+            self.summary.setText("")
+            self.summary.setToolTip("")
+            return
+        parts = []
+        for i, got in enumerate(self.results()):
+            name = escape(occupant_label(whole, i))
+            if isinstance(got, str):
+                parts.append(f"<b>{name}</b>: <span style='color:#b00020'>"
+                             f"{escape(got)}</span>")
+            elif not got.solutions:
+                parts.append(f"<b>{name}</b>: no solution")
+            else:
+                rolls = ", ".join(f"{abs(s.roll_number):.2f}" for s in got.solutions)
+                times = ", ".join(f"{s.t:.3f}" for s in got.solutions)
+                count = len(got.solutions)
+                parts.append(f"<b>{name}</b>: {count} solution{'s' if count != 1 else ''} "
+                             f"at {rolls} rolls ({times} s)")
+        self.summary.setText(" · ".join(parts))
+        system = unit_system(whole.units)
+        self.summary.setToolTip("Every occupant's ejection solutions (roll numbers and "
+                                f"times); lengths in {system.label('length')}")

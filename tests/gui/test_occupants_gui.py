@@ -1,0 +1,168 @@
+"""The window with a case of several occupants: the occupant bar's selector
+(the plots, Table 2, the trajectory, the Case tab and the uncertainty panel
+follow it), an edit of one occupant leaving the others alone, undo, Add,
+Rename and Remove, the summary of every occupant, and save and reopen."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+from PySide6.QtCore import QSettings, Qt
+
+from otm.core import read_case
+from otm.core.files.casefile import read_example
+from otm.core.model.units import FOOT
+from otm.gui.main_window import MainWindow
+
+from .helpers import solved
+
+
+@pytest.fixture(autouse=True)
+def _fresh_settings(tmp_path, monkeypatch):
+    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
+    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path))
+
+
+@pytest.fixture
+def window(qtbot, tmp_path):
+    w = MainWindow(autosave_folder=tmp_path / "autosave")
+    qtbot.addWidget(w)
+    w.show()
+    solved(qtbot, w.document, lambda: w.example_two_action.trigger())
+    return w
+
+
+def table_texts(window) -> list[str]:
+    model = window.solutions.model()
+    return [model.index(r, c).data() for r in range(model.rowCount())
+            for c in range(model.columnCount())]
+
+
+def choose(qtbot, window, index: int) -> None:
+    """Pick occupant ``index`` in the selector with the keyboard, as a user would."""
+    combo = window.occupants.combo
+    combo.setFocus()
+    key = Qt.Key.Key_Down if index > combo.currentIndex() else Qt.Key.Key_Up
+    with qtbot.waitSignal(window.document.result_changed, timeout=10_000):
+        while combo.currentIndex() != index:
+            qtbot.keyClick(combo, key)
+
+
+def test_the_example_opens_with_its_two_occupants(window, qtbot):
+    bar = window.occupants
+    assert [bar.combo.itemText(i) for i in range(bar.combo.count())] == ["3L", "2L"]
+    assert bar.name_edit.text() == "3L"
+    qtbot.waitUntil(lambda: "2L" in bar.summary.text())
+    assert "<b>3L</b>: 2 solutions at 1.95, 3.65 rolls" in bar.summary.text()
+    assert "<b>2L</b>: 2 solutions at 1.00, 2.60 rolls" in bar.summary.text()
+    assert not window.isWindowModified()
+
+
+def test_switching_occupant_changes_the_plots_table_and_case_tab(window, qtbot):
+    first_table = table_texts(window)
+    first_curve = window.document.result.curves.por_min_x.copy()
+    choose(qtbot, window, 1)
+    doc = window.document
+    assert doc.occupant == 1
+    assert doc.case.occupant_name == "2L"
+    assert doc.result.case is doc.case
+    assert table_texts(window) != first_table
+    assert not (doc.result.curves.por_min_x[:50] == first_curve[:50]).all()
+    assert window.parameters.fields["occupant.chi"].si_value() == pytest.approx(0.5 * FOOT)
+    assert window.parameters.fields["rest.x"].si_value() == pytest.approx(292.0 * FOOT)
+    assert window.uncertainty.editor.block()["occupant.chi"]["mode"] == 0.5
+    assert "occupant.gamma" not in window.uncertainty.editor.block()
+    assert window.selection.solution == 0  # the new occupant's first solution shown
+    assert window.occupants.name_edit.text() == "2L"
+    assert not window.isWindowModified()  # choosing is no edit
+
+
+def test_an_edit_of_occupant_2_leaves_occupant_1_and_undo_takes_it_back(window, qtbot):
+    whole_before = window.document.whole_case
+    choose(qtbot, window, 1)
+    portal = window.parameters.fields["occupant.portal"]
+    solved(qtbot, window.document, lambda: portal.setCurrentIndex(portal.findData("trailing")))
+    whole = window.document.whole_case
+    assert whole.others[0].occupant.portal == "trailing"
+    assert whole.occupant == whole_before.occupant
+    assert whole.rest == whole_before.rest
+    assert window.isWindowModified()
+    choose(qtbot, window, 0)
+    assert window.parameters.fields["occupant.portal"].currentData() == "leading"
+    # Undo of occupant 2's edit shows occupant 2 again, as it was.
+    solved(qtbot, window.document, window.document.undo_stack.undo)
+    assert window.document.occupant == 1
+    assert window.document.whole_case == whole_before
+    assert not window.isWindowModified()
+
+
+def test_add_rename_remove_with_clicks(window, qtbot):
+    bar = window.occupants
+    solved(qtbot, window.document, lambda: qtbot.mouseClick(bar.add_button,
+                                                            Qt.MouseButton.LeftButton))
+    assert bar.combo.count() == 3
+    assert window.document.occupant == 2
+    assert bar.combo.currentText() == "Occupant 3"
+    bar.name_edit.selectAll()
+    qtbot.keyClicks(bar.name_edit, "1R")
+    qtbot.keyClick(bar.name_edit, Qt.Key.Key_Return)
+    assert bar.combo.itemText(2) == "1R"
+    assert window.document.whole_case.others[1].name == "1R"
+    qtbot.waitUntil(lambda: "<b>1R</b>" in bar.summary.text())
+    solved(qtbot, window.document, lambda: qtbot.mouseClick(bar.remove_button,
+                                                            Qt.MouseButton.LeftButton))
+    assert bar.combo.count() == 2
+    assert window.document.occupant == 1
+    window.document.undo_stack.undo()
+    assert bar.combo.count() == 3
+    assert bar.combo.itemText(2) == "1R"
+
+
+def test_a_problem_in_another_occupant_is_in_the_summary(window, qtbot):
+    choose(qtbot, window, 1)
+    gamma = window.parameters.fields["occupant.gamma"]
+    case = window.document.case
+    window.document.edit(replace(case, occupant=replace(case.occupant, gamma=-1.0)), "γ")
+    assert "occupant.gamma" in " ".join(p.where for p in window.document.problems)
+    choose(qtbot, window, 0)
+    qtbot.waitUntil(lambda: "must be greater than 0" in window.occupants.summary.text())
+    assert window.document.problems == []
+    assert gamma is window.parameters.fields["occupant.gamma"]
+
+
+def test_save_and_reopen_keeps_every_occupant(window, qtbot, tmp_path):
+    choose(qtbot, window, 1)
+    rest_x = window.parameters.fields["rest.x"]
+    case = window.document.case
+    solved(qtbot, window.document, lambda: window.document.edit(
+        replace(case, rest=replace(case.rest, x=90.0)), "Rest x"))
+    path = tmp_path / "two.otm"
+    assert window._write(path)
+    assert not window.isWindowModified()
+    saved = read_case(path)[0]
+    assert saved == window.document.whole_case
+    assert saved.others[0].rest.x == 90.0
+    solved(qtbot, window.document, lambda: window.open_path(path))
+    assert window.document.whole_case == saved
+    assert window.occupants.combo.count() == 2
+    assert window.document.occupant == 0
+    assert rest_x.si_value() == pytest.approx(saved.rest.x)
+
+
+def test_the_paper_case_has_one_occupant_and_no_summary(qtbot, tmp_path):
+    w = MainWindow(read_example()[0], autosave_folder=tmp_path / "autosave")
+    qtbot.addWidget(w)
+    assert w.occupants.combo.count() == 1
+    assert w.occupants.combo.itemText(0) == "occupant 1"
+    assert not w.occupants.remove_button.isEnabled()
+    assert w.occupants.summary.text() == ""
+
+
+def test_the_report_and_workbook_hold_both_occupants(window, qtbot, tmp_path):
+    import openpyxl
+
+    book = tmp_path / "two.xlsx"
+    assert window.export_path(book)
+    assert "Solutions 2 2L" in openpyxl.load_workbook(book).sheetnames
+    assert read_case(book)[0] == window.document.whole_case
