@@ -117,10 +117,11 @@ class EjectionStates:
 
 
 class EjectionModel:
-    """A case made ready to evaluate ejections at any time."""
+    """A case made ready to evaluate ejections at any time. ``vehicle``: the
+    vehicle's motion, if already made from a case of the same vehicle and templates."""
 
-    def __init__(self, case: Case) -> None:
-        self.vehicle = VehicleMotion(case)
+    def __init__(self, case: Case, vehicle: VehicleMotion | None = None) -> None:
+        self.vehicle = vehicle if vehicle is not None else VehicleMotion(case)
         o = case.occupant
         self.chi, self.rho, self.phi = o.chi, o.rho, o.phi
         self.chi_dot, self.gamma, self.portal = o.chi_dot, o.gamma, o.portal

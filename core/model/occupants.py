@@ -21,9 +21,11 @@ from collections.abc import Sequence
 from typing import Any
 
 from .case import Case, Ejectee, check
+from .ejection import EjectionModel
 from .result import Result
-from .solutions import solve
+from .solutions import solve_model, vehicle_table
 from .uncertainty_block import convert_block, merged_block, own_block, shared_block
+from .vehicle import VehicleMotion
 
 
 def occupant_count(case: Case) -> int:
@@ -152,6 +154,13 @@ def rename_occupant(case: Case, index: int, name: str) -> Case:
 def solve_occupants(case: Case) -> tuple[Result, ...]:
     """One :class:`Result` per occupant, in order (each from :func:`for_occupant`).
 
-    Raises CaseError if the case has problems (every occupant's, named by its place)."""
+    The case is checked once and the vehicle's motion (Eqs 1–10, the same for
+    every occupant) made once. Raises CaseError if the case has problems
+    (every occupant's, named by its place)."""
     check(case)
-    return tuple(solve(for_occupant(case, i)) for i in range(occupant_count(case)))
+    motion = VehicleMotion(case)
+    views = [for_occupant(case, i) for i in range(occupant_count(case))]
+    models = [EjectionModel(view, motion) for view in views]
+    table1 = vehicle_table(models[0])
+    return tuple(solve_model(view, model, table1=table1)
+                 for view, model in zip(views, models, strict=True))

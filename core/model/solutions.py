@@ -36,7 +36,7 @@ from .result import (
 from .search import TIME_TOLERANCE, Found, Probe, RootHunt, Runs, SolutionSearch, miss, run_tasks
 
 __all__ = ["EDGE", "MAX_STEP", "TIME_TOLERANCE", "admissible_windows", "ejection_at",
-           "ejections_at", "miss", "sample_times", "solve"]
+           "ejections_at", "miss", "sample_times", "solve", "solve_model", "vehicle_table"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -126,7 +126,16 @@ def solve(case: Case, max_step: float = MAX_STEP, phase: float = 0.0) -> Result:
     Raises CaseError if the case has problems (see :func:`otm.core.model.case.validate`).
     """
     check(case)
-    model = EjectionModel(case)
+    return solve_model(case, EjectionModel(case), max_step, phase)
+
+
+def solve_model(case: Case, model: EjectionModel, max_step: float = MAX_STEP,
+                phase: float = 0.0,
+                table1: tuple[tuple[TemplateRow, ...], VehicleSummary] | None = None) -> Result:
+    """:func:`solve` of a case already checked, with its model made. The occupants
+    of one case share the vehicle's motion and ``table1``, its template rows and
+    summary (:func:`vehicle_table`), which depend on the vehicle alone
+    (otm.core.model.occupants)."""
     veh = model.vehicle
     rest, slide = case.rest, case.slide
     windows = admissible_windows(model)
@@ -170,7 +179,7 @@ def solve(case: Case, max_step: float = MAX_STEP, phase: float = 0.0) -> Result:
     solutions, near = _solutions(model, case, found)
     long_c, lat_c, long_b, lat_b = _candidates_and_bands(model, case, curves, keep, runs,
                                                          series)
-    rows, summary = _templates(model)
+    rows, summary = table1 if table1 is not None else vehicle_table(model)
     return Result(
         case=case, vehicle=summary, templates=rows,
         curves=curves, windows=tuple(windows), solutions=tuple(solutions),
@@ -314,7 +323,7 @@ def _band_spans(runs: Runs, inside: BoolArray, event_run: IntArray, event_t: Flo
 _TEMPLATE_FIELDS = tuple(f.name for f in dataclasses.fields(TemplateRow))
 
 
-def _templates(model: EjectionModel) -> tuple[tuple[TemplateRow, ...], VehicleSummary]:
+def vehicle_table(model: EjectionModel) -> tuple[tuple[TemplateRow, ...], VehicleSummary]:
     """Table 1's rows and the rollover's summary (SI and radians), from one
     evaluation of the path at the templates (the last one is at rest, t = t_f)."""
     veh = model.vehicle

@@ -3,8 +3,8 @@
     python tests/benchmarks/bench_solve.py
 
 Targets on a 2-core machine: solve of the paper case ≤ 10 ms median with the
-default sampling (≤ 1 ms between ejection times); one million (ejection
-time, μ) states ≤ 0.25 s.
+default sampling (≤ 1 ms between ejection times); the two-occupant example at
+most twice that; one million (ejection time, μ) states ≤ 0.25 s.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 from otm.core import solve
 from otm.core.files.casefile import read_example
 from otm.core.model.ejection import EjectionModel, rest_points
+from otm.core.model.occupants import solve_occupants
 
 
 def median_time(fn, repeat: int) -> float:
@@ -41,6 +42,13 @@ def main() -> None:
     samples = int(result.curves.t.size)
     print(f"solve(paper case): median {solve_s * 1e3:.2f} ms over 100 runs "
           f"({samples} sampled ejection times, {len(result.solutions)} solutions)")
+
+    two = read_example("two-occupants")[0]
+    for _ in range(5):
+        solve_occupants(two)
+    two_s = median_time(lambda: solve_occupants(two), 100)
+    print(f"solve_occupants(two-occupant example): median {two_s * 1e3:.2f} ms over 100 runs, "
+          f"{two_s / solve_s:.2f} × the one-occupant solve (at most 2 ×)")
 
     model = EjectionModel(case)
     n = 1_000_000
