@@ -71,6 +71,11 @@ EXCLUDES = [
     "PySide6.QtRemoteObjects", "PySide6.QtScxml", "PySide6.QtStateMachine",
     "PySide6.QtConcurrent", "PySide6.QtAxContainer", "PySide6.QtDBus",
     "PySide6.QtSvgWidgets",
+    # ezdxf's compiled accelerators (12 MB): reading a drawing's points needs none
+    # of them, and ezdxf falls back to its pure-Python code when they are absent
+    "ezdxf.acc.vector", "ezdxf.acc.matrix44", "ezdxf.acc.bezier3p", "ezdxf.acc.bezier4p",
+    "ezdxf.acc.bspline", "ezdxf.acc.construct", "ezdxf.acc.mapbox_earcut",
+    "ezdxf.acc.np_support",
 ]
 
 # scipy is a dependency of the project but the program imports none of it (only

@@ -136,6 +136,20 @@ def test_convert_writes_a_workbook_and_a_case(bundle, clean_env, tmp_path):
     assert proc.stdout.strip()
 
 
+def test_scene_reads_a_dxf_drawing(bundle, clean_env, tmp_path):
+    """ezdxf is in the bundle: a drawing's INSERTs become the case's templates."""
+    from tests.io.test_scene_points import write_dxf
+
+    drawing = tmp_path / "scene.dxf"
+    write_dxf(drawing, 6, 1.0)
+    out = tmp_path / "case.otm"
+    proc = _run(["scene", str(drawing), "-o", str(out), "--quarter-rolls", "left"],
+                clean_env, tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "took template 2" in proc.stdout
+    assert len(json.loads(out.read_text(encoding="utf-8"))["templates"]) == 3
+
+
 def test_a_user_error_is_a_message_not_a_traceback(bundle, clean_env, tmp_path):
     proc = _run(["solve", str(tmp_path / "missing.otm")], clean_env, tmp_path)
     assert proc.returncode == 2
