@@ -59,6 +59,12 @@ from ..model.occupant import (
     relative_roll,
 )
 from ..model.search import Probe, Runs, miss, search
+from ..model.segments import (
+    interval_drag_factors,
+    own_drag_factors,
+    template_speeds,
+    template_times,
+)
 from ..model.solutions import EDGE, MAX_STEP
 from ..model.units import G
 from ..model.vehicle import GAUSS_NODES, GAUSS_WEIGHTS, KNOT_SPACING, VehicleState, hermite_pieces
@@ -80,8 +86,9 @@ DRAW_FIELDS = ("drag_factor", "cg_height", "initial_roll_rate", "initial_yaw_rat
                "tolerance")
 """The per-draw numbers of a :class:`CaseBatch`, each of shape (size,)."""
 
-TEMPLATE_FIELDS = ("lead", "y", "roll", "yaw")
-"""The per-draw template numbers, each of shape (size, templates)."""
+TEMPLATE_FIELDS = ("lead", "y", "roll", "yaw", "segment_mu")
+"""The per-draw template numbers, each of shape (size, templates); ``segment_mu``
+is NaN where a template has no drag factor of its own."""
 
 
 def _f(value: ArrayLike) -> float:
@@ -100,8 +107,10 @@ class CaseBatch:
     ``mu_min``, ``mu_max`` [-]; point of rest ``rest_x``, ``rest_y`` and
     ``tolerance`` [m]. Per draw and template, shape (size, templates): ``lead``
     (Δs for ``path_input`` "ds_y", x for "xy") [m], ``y`` [m], ``roll`` and
-    ``yaw`` [rad]. ``base`` gives everything shared: path input and model,
-    whether κ is applied, the portal, title, units, vehicle outline.
+    ``yaw`` [rad], ``segment_mu`` the template's own drag factor [-] (NaN: the
+    draw's ``drag_factor``; :mod:`otm.core.model.segments`). ``base`` gives
+    everything shared: path input and model, whether κ is applied, the portal,
+    title, units, vehicle outline.
     """
 
     base: Case
@@ -123,6 +132,7 @@ class CaseBatch:
     y: FloatArray
     roll: FloatArray
     yaw: FloatArray
+    segment_mu: FloatArray
 
     @property
     def size(self) -> int:
@@ -144,6 +154,7 @@ class CaseBatch:
             "y": np.array([tp.y for tp in case.templates], dtype=float),
             "roll": np.array([tp.roll for tp in case.templates], dtype=float),
             "yaw": np.array([tp.yaw for tp in case.templates], dtype=float),
+            "segment_mu": own_drag_factors([tp.drag_factor for tp in case.templates]),
         }
 
     @classmethod
@@ -188,11 +199,15 @@ class CaseBatch:
         def f(name: str) -> float:
             return float(getattr(self, name)[i])
 
+        def own(j: int) -> float | None:
+            mu = float(self.segment_mu[i, j])
+            return mu if np.isfinite(mu) else None
+
         templates = tuple(
             Template(y=float(self.y[i, j]), roll=float(self.roll[i, j]),
                      yaw=float(self.yaw[i, j]),
                      ds=None if xy else float(self.lead[i, j]),
-                     x=float(self.lead[i, j]) if xy else None)
+                     x=float(self.lead[i, j]) if xy else None, drag_factor=own(j))
             for j in range(self.lead.shape[1]))
         vehicle = dataclasses.replace(
             b.vehicle, drag_factor=f("drag_factor"), cg_height=f("cg_height"),
@@ -218,6 +233,8 @@ class CaseBatch:
                 out[where] = out[where] | bad if where in out else bad
 
         for name in (*DRAW_FIELDS, *TEMPLATE_FIELDS):
+            if name == "segment_mu":
+                continue
             value = getattr(self, name)
             finite = np.isfinite(value) if value.ndim == 1 else np.isfinite(value).all(axis=1)
             where = _where(name)
@@ -231,6 +248,9 @@ class CaseBatch:
         rule("slide.mu_min", ~(self.mu_min > 0) | ~(self.mu_min <= self.mu_max))
         rule("slide.mu_max", ~(self.mu_max > 0))
         rule("rest.tolerance", ~(self.tolerance > 0))
+        with np.errstate(invalid="ignore"):
+            rule("templates.drag_factor", np.asarray((self.segment_mu <= 0).any(axis=1)
+                                                      | np.isinf(self.segment_mu).any(axis=1)))
         dy = np.abs(np.diff(self.y, axis=1))
         for j in range(1, self.lead.shape[1]):
             if self.base.path_input == "xy":
@@ -297,13 +317,25 @@ class BatchModel:
         self.alpha = np.concatenate([alpha[:, :1], alpha], axis=1)
         self.s = np.cumsum(ds, axis=1)
         self.roll_distance = self.s[:, -1]
-        self.trip_speed = np.sqrt(2.0 * mu * G * self.roll_distance)  # Eq. (1)
-        self.roll_time = self.trip_speed / (mu * G)  # Eq. (3)
-        a = mu[:, None] * G
-        v0 = self.trip_speed[:, None]
-        t = (v0 - np.sqrt(np.maximum(v0**2 - 2.0 * a * self.s, 0.0))) / a  # Eq. (5) inverted
-        t[:, -1] = self.roll_time
+        # Segments (otm.core.model.segments) where any draw has a template μ of its own;
+        # otherwise Eqs 1–5 as VehicleMotion computes them.
+        self.segmented = bool(np.isfinite(batch.segment_mu[:, 1:]).any())
+        self.drag_factors = interval_drag_factors(mu, batch.segment_mu)
+        if self.segmented:
+            speeds = template_speeds(ds, self.drag_factors)
+            t = template_times(ds, speeds)
+            self.trip_speed = speeds[:, 0]
+            self.roll_time = t[:, -1]
+        else:
+            self.trip_speed = np.sqrt(2.0 * mu * G * self.roll_distance)  # Eq. (1)
+            self.roll_time = self.trip_speed / (mu * G)  # Eq. (3)
+            a = mu[:, None] * G
+            v0 = self.trip_speed[:, None]
+            t = (v0 - np.sqrt(np.maximum(v0**2 - 2.0 * a * self.s, 0.0))) / a  # Eq. (5) inv.
+            t[:, -1] = self.roll_time
+            speeds = v0 - a * t
         self.t = t
+        self.template_speed = speeds
         self.roll, self.yaw = batch.roll, batch.yaw
         dt = np.diff(t, axis=1)
         self.roll_rate = np.concatenate([batch.initial_roll_rate[:, None],
@@ -330,6 +362,10 @@ class BatchModel:
         else:
             self._build_spline()
             cols += [self._knot_count, self._knot_offset]
+        # Segments: each interval's start speed, start arc length and deceleration.
+        self._seg_col = len(cols)
+        if self.segmented:
+            cols += [speeds[:, :-1], self.s[:, :-1], self.drag_factors[:, 1:] * G]
         self._interval = np.stack([np.ravel(c) for c in cols], axis=0)
         # Inner template times of all draws in one sorted array (locate()).
         self._span = float(np.max(self.roll_time)) * 2.0 + 1.0
@@ -372,8 +408,12 @@ class BatchModel:
         # α(t) = α_k + (t − t_k)/Δt_k·(α_k+1 − α_k) at each knot (model.md, Vehicle 4).
         alpha = a0 + (lo - t0) * inv * (a1 - a0)
         ca, sa = np.cos(alpha), np.sin(alpha)
-        decel = np.repeat(self.batch.drag_factor * G, totals)
-        speed = np.repeat(self.trip_speed, totals) - decel * lo  # Eq. (4)
+        if self.segmented:  # ṡ_k − μ_{k+1} g (t − t_k) in template interval k
+            decel = spread(self.drag_factors[:, 1:] * G)
+            speed = spread(self.template_speed[:, :-1]) - decel * (lo - t0)
+        else:
+            decel = np.repeat(self.batch.drag_factor * G, totals)
+            speed = np.repeat(self.trip_speed, totals) - decel * lo  # Eq. (4)
         # Over a knot interval [lo, lo + h], with τ = t − lo, the path angle is
         # α(lo) + cτ and the speed ṡ(lo) − μgτ (Eqs 4, 6–9), so
         #   ∫ẋ dt = cos α(lo)·(ṡ(lo)·I_c − μg·J_c) − sin α(lo)·(ṡ(lo)·I_s − μg·J_s),
@@ -407,7 +447,11 @@ class BatchModel:
         k = n - 2
         frac = (self.roll_time - self.t[:, k]) * self._inv_dt[:, k]
         alpha_end = self.alpha[:, k] + frac * (self.alpha[:, k + 1] - self.alpha[:, k])
-        speed_end = self.trip_speed - self.batch.drag_factor * G * self.roll_time
+        if self.segmented:
+            speed_end = self.template_speed[:, k] - self.drag_factors[:, k + 1] * G * (
+                self.roll_time - self.t[:, k])
+        else:
+            speed_end = self.trip_speed - self.batch.drag_factor * G * self.roll_time
         last = j == totals[draw] - 1
         after = np.minimum(np.arange(draw.size) + 1, draw.size - 1)
 
@@ -433,10 +477,16 @@ class BatchModel:
         frac = (t - tk) * inv_dt
         alpha, roll, yaw, roll_rate, yaw_rate = (
             iv[3 + j].take(row) + frac * iv[8 + j].take(row) for j in range(5))
-        mu = self.batch.drag_factor.take(draw)
-        v0 = self.trip_speed.take(draw)
-        speed = v0 - mu * G * t  # Eq. (4)
-        distance = v0 * t - 0.5 * mu * G * t**2  # Eq. (5)
+        if self.segmented:  # otm.core.model.segments
+            v_k, s_k, a_k = (iv[self._seg_col + j].take(row) for j in range(3))
+            tau = t - tk
+            speed = v_k - a_k * tau
+            distance = s_k + (v_k - 0.5 * a_k * tau) * tau
+        else:
+            mu = self.batch.drag_factor.take(draw)
+            v0 = self.trip_speed.take(draw)
+            speed = v0 - mu * G * t  # Eq. (4)
+            distance = v0 * t - 0.5 * mu * G * t**2  # Eq. (5)
         if self.path_model == "polyline":
             s_k, x_k, y_k, alpha = (iv[13 + j].take(row) for j in range(4))
             along = distance - s_k
@@ -781,7 +831,10 @@ def draw_problems(batch: CaseBatch) -> dict[str, NDArray[np.bool_]]:
     lead = "x" if xy else "ds"
     for name, fld in (("lead", lead), ("y", "y"), ("roll", "roll"), ("yaw", "yaw")):
         rule(f"templates.{fld}", outside(TEMPLATE_LIMITS[fld], getattr(batch, name)).any(axis=1))
-    fig = template_figures(batch.lead, batch.y, batch.drag_factor, xy)
+    own = batch.segment_mu
+    rule("templates.drag_factor", (np.isfinite(own) & outside(TEMPLATE_LIMITS["drag_factor"],
+                                                             own)).any(axis=1))
+    fig = template_figures(batch.lead, batch.y, batch.drag_factor, xy, own)
     with np.errstate(invalid="ignore"):
         rule(f"templates.{lead}", ~(fig.spacing[:, 1:] >= MIN_TEMPLATE_SPACING).all(axis=1))
         rule("roll distance", ~(fig.roll_distance <= MAX_ROLL_DISTANCE))

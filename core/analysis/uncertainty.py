@@ -24,7 +24,10 @@ Keys: any numeric field by its path in the case file (``vehicle.drag_factor``,
 ``vehicle.cg_height``, ``vehicle.initial_roll_rate``, ``occupant.chi``,
 ``occupant.gamma``, ``occupant.lateral``, ``slide.mu_min``, ``rest.x``, ...;
 ``vehicle.length`` and ``width`` are accepted but do not change a solution;
-one template's field as ``templates.3.yaw``), and four that jitter many
+one template's field as ``templates.3.yaw``, or the drag factor of the
+interval arriving at it as ``templates.3.drag_factor``: a normal is centred
+on the template's own μ, or the case's where it has none, and once drawn the
+interval's μ no longer follows ``vehicle.drag_factor``), and four that jitter many
 numbers at once, each independently, normal only: ``templates.position``
 (every template's CG position, x and y, sd in length units),
 ``templates.roll`` (roll numbers), ``templates.yaw`` (degrees) and
@@ -184,10 +187,10 @@ class Spec:
 
 # Validation ----------------------------------------------------------------
 def _known_keys(case: Case) -> list[str]:
-    fields = ("x" if case.path_input == "xy" else "ds", "y", "roll", "yaw")
+    fields = ("x" if case.path_input == "xy" else "ds", "y", "roll", "yaw", "drag_factor")
     keys = list(_SCALARS) + list(_GROUPS)
     keys += [f"templates.{i}.{f}" for i in range(len(case.templates)) for f in fields
-             if not (i == 0 and f == "ds")]
+             if not (i == 0 and f in ("ds", "drag_factor"))]
     return keys
 
 
@@ -199,12 +202,15 @@ def _template_key(case: Case, key: str) -> tuple[int, str] | str | None:
         return None
     i, name = int(parts[1]), parts[2]
     lead = "x" if case.path_input == "xy" else "ds"
-    if name not in (lead, "y", "roll", "yaw"):
-        return f"a template has no field {name!r} here (use {lead}, y, roll or yaw)"
+    if name not in (lead, "y", "roll", "yaw", "drag_factor"):
+        return (f"a template has no field {name!r} here (use {lead}, y, roll, yaw or "
+                "drag_factor)")
     if i >= len(case.templates):
         return f"there is no template {i} (the case has {len(case.templates)})"
     if i == 0 and name == "ds":
         return "template 0 is the trip point; its ds is 0 and cannot vary"
+    if i == 0 and name == "drag_factor":
+        return "template 0 is the trip point; no interval arrives at it to have a drag factor"
     return i, name
 
 
@@ -286,7 +292,8 @@ def specs_of(case: Case, block: Mapping[str, Any] | None = None) -> list[Spec]:
                 bad(f"mode {params['mode']:g} is not between min {lo:g} and max {hi:g}")
                 continue
             domain = _SCALARS[key][2] if key in _SCALARS else (
-                "positive" if isinstance(tkey, tuple) and tkey[1] == "ds" else None)
+                "positive" if isinstance(tkey, tuple) and tkey[1] in ("ds", "drag_factor")
+                else None)
             if domain == "positive" and lo <= 0:
                 bad(f"min must be greater than 0 (is {lo:g})")
                 continue
@@ -350,13 +357,17 @@ def _draw_batch(case: Case, specs: list[Spec], streams: dict[str, np.random.Gene
             height = _sample(by_key["occupant.height"], o.height, system.factor("length"),
                              streams["occupant.height"], (size,))
         arrays["rho"], arrays["phi"] = np.hypot(lateral, height), np.arctan2(height, lateral)
-    table = {"ds": "lead", "x": "lead", "y": "y", "roll": "roll", "yaw": "yaw"}
+    table = {"ds": "lead", "x": "lead", "y": "y", "roll": "roll", "yaw": "yaw",
+             "drag_factor": "segment_mu"}
     for spec in specs:
         tkey = _template_key(case, spec.key)
         if isinstance(tkey, tuple):
             i, fld = tkey
             values = get(table[fld]).copy()
-            values[:, i] = _sample(spec, values[0, i], system.factor(_TEMPLATE_QUANTITY[fld]),
+            nominal = values[0, i]
+            if fld == "drag_factor" and not np.isfinite(nominal):
+                nominal = case.vehicle.drag_factor
+            values[:, i] = _sample(spec, nominal, system.factor(_TEMPLATE_QUANTITY[fld]),
                                    streams[spec.key], (size,))
             arrays[table[fld]] = values
     n = len(case.templates)
@@ -450,7 +461,7 @@ def chunk_draws(batch: CaseBatch) -> int:
     """Most draws of ``batch`` solved together: :data:`CHUNK_DRAWS`, fewer for a
     long roll (:data:`CHUNK_SAMPLES`)."""
     figures = limits.template_figures(batch.lead, batch.y, batch.drag_factor,
-                                      batch.base.path_input == "xy")
+                                      batch.base.path_input == "xy", batch.segment_mu)
     longest = float(np.max(figures.roll_time)) if batch.size else 0.0
     samples = math.ceil(longest / MAX_STEP) + 1 if math.isfinite(longest) else CHUNK_SAMPLES
     return max(1, min(CHUNK_DRAWS, CHUNK_SAMPLES // samples))

@@ -17,6 +17,7 @@ import numpy as np
 
 from . import limits
 from .kept_run import UncertaintyResult
+from .segments import own_drag_factors
 from .units import UNIT_NAMES, US, Quantity, UnitSystem, tidy, unit_system
 
 PathModel = Literal["interpolated", "polyline"]
@@ -70,8 +71,10 @@ class Vehicle:
     scale_roll_rate : apply κ of Eq 10
     path_model : "interpolated" (α piecewise linear in time, Eqs 6–9) or
         "polyline" (α constant along each path line)
-    length, width : the vehicle's outline for the trajectory views [m]; the
-        model does not use them
+    length, width : the vehicle's outline for the trajectory views and the
+        overrun check [m]; the path model does not use them
+    known_trip_speed : the trip speed found by the reconstruction [m/s], to
+        check the model's (Eq 1) against; None if not known. Not a model input.
     """
 
     drag_factor: float
@@ -82,6 +85,7 @@ class Vehicle:
     path_model: str = "interpolated"
     length: float = 4.9
     width: float = 1.9
+    known_trip_speed: float | None = None
 
 
 @dataclass(frozen=True)
@@ -94,6 +98,8 @@ class Template:
     y : CG position along e_F2 (left) [m]
     roll : roll angle θ [rad], negative for a left-side-leading roll
     yaw : yaw angle ψ [rad], counter-clockwise from above
+    drag_factor : μ_i [-] of the interval arriving at this template
+        (:mod:`otm.core.model.segments`); None: the case's drag factor
     """
 
     y: float
@@ -101,6 +107,7 @@ class Template:
     yaw: float
     ds: float | None = None
     x: float | None = None
+    drag_factor: float | None = None
 
 
 @dataclass(frozen=True)
@@ -263,6 +270,9 @@ def validate(case: Case) -> list[Problem]:
     need("vehicle.initial_yaw_rate", v.initial_yaw_rate, quantity="rate")
     need("vehicle.length", v.length, positive=True, quantity="length")
     need("vehicle.width", v.width, positive=True, quantity="length")
+    if v.known_trip_speed is not None:
+        need("vehicle.known_trip_speed", v.known_trip_speed, positive=True,
+             quantity="road_speed")
     if not isinstance(v.scale_roll_rate, bool):
         problems.append(Problem("vehicle.scale_roll_rate", "must be true or false"))
     if v.path_model not in PATH_MODELS:
@@ -315,6 +325,15 @@ def _validate_templates(case: Case, problems: list[Problem], need: Any,
         ok_roll = need(f"{here}, roll", tp.roll, row=i, fld="roll", quantity="roll")
         ok_yaw = need(f"{here}, yaw", tp.yaw, row=i, fld="yaw", quantity="angle")
         all_ok = all_ok and ok_y and ok_roll and ok_yaw
+        if tp.drag_factor is not None:
+            if i == 0:
+                problems.append(Problem(f"{here}, drag_factor", "the first template is the "
+                                        "trip point: no interval arrives at it, so it has no "
+                                        "drag factor (leave it blank)", 0, "drag_factor"))
+                all_ok = False
+            elif not need(f"{here}, drag_factor", tp.drag_factor, positive=True, row=i,
+                          fld="drag_factor"):
+                all_ok = False
         if xy:
             if tp.x is None:
                 problems.append(Problem(f"{here}, x", "is missing", i, "x"))
@@ -379,7 +398,7 @@ def _validate_roll(case: Case, problems: list[Problem], shown: UnitSystem) -> No
     lead = [tp.x if xy else tp.ds for tp in case.templates]
     fig = limits.template_figures(
         np.array(lead, dtype=float), np.array([tp.y for tp in case.templates], dtype=float),
-        case.vehicle.drag_factor, xy)
+        case.vehicle.drag_factor, xy, own_drag_factors([tp.drag_factor for tp in case.templates]))
     close = np.flatnonzero(fig.spacing[1:] < limits.MIN_TEMPLATE_SPACING) + 1
     for i in close.tolist():
         problems.append(Problem(
@@ -397,8 +416,11 @@ def _validate_roll(case: Case, problems: list[Problem], shown: UnitSystem) -> No
             f"{_show(shown, limits.MAX_ROLL_DISTANCE, 'length')}"))
         return
     if duration > limits.MAX_ROLL_TIME:
+        source = "Eq 3, from the drag factor and the " if all(
+            tp.drag_factor is None for tp in case.templates) else \
+            "from the intervals' drag factors and the "
         problems.append(Problem(
-            "templates", f"the roll takes {duration:.4g} s (Eq 3, from the drag factor and the "
+            "templates", f"the roll takes {duration:.4g} s ({source}"
             f"roll distance); it must take at most {limits.MAX_ROLL_TIME:g} s"))
 
 

@@ -18,6 +18,7 @@ from typing import Final, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .segments import interval_drag_factors, template_speeds, template_times
 from .units import G
 
 FloatArray = NDArray[np.float64]
@@ -57,6 +58,9 @@ short that the path's spline and the rates lose every digit."""
 MAX_COORDINATE: Final = 10_000.0
 """Largest |x| or |y| [m] of a template or of the point of rest: 10 km
 from the trip point, five times the longest roll distance."""
+
+MAX_TRIP_SPEED: Final = 200.0
+"""Largest known trip speed [m/s] (720 km/h, 447 mph): a check value only."""
 
 MAX_REST_TOLERANCE: Final = 100.0
 """Largest match radius [m] around the point of rest."""
@@ -107,12 +111,14 @@ class TemplateFigures(NamedTuple):
 
 
 def template_figures(lead: ArrayLike, y: ArrayLike, drag_factor: ArrayLike,
-                     xy: bool) -> TemplateFigures:
+                     xy: bool, own: ArrayLike | None = None) -> TemplateFigures:
     """Spacing, roll distance and roll time of cases.
 
     lead : Δs (``xy`` False) or x (``xy`` True) of each template [m], shape
     (..., templates); y : lateral positions [m], same shape; drag_factor :
-    μ [-], shape (...). A drag factor ≤ 0 gives a NaN roll time.
+    μ [-], shape (...); own : the templates' own drag factors (NaN where none,
+    :mod:`otm.core.model.segments`), shape (..., templates), or None. A drag
+    factor ≤ 0 gives a NaN roll time.
     """
     lead, y = np.asarray(lead, dtype=float), np.asarray(y, dtype=float)
     mu = np.asarray(drag_factor, dtype=float)
@@ -122,6 +128,12 @@ def template_figures(lead: ArrayLike, y: ArrayLike, drag_factor: ArrayLike,
         distance = np.sum(spacing, axis=-1)
         a = np.where(mu > 0, mu * G, np.nan)
         roll_time = np.sqrt(2.0 * a * distance) / a  # Eqs 1 and 3
+        if own is not None and np.isfinite(np.asarray(own, dtype=float)).any():
+            mu_i = interval_drag_factors(mu, own)
+            mu_i = np.where(mu_i > 0, mu_i, np.nan)
+            segmented = template_times(spacing, template_speeds(spacing, mu_i))[..., -1]
+            roll_time = np.where(np.isfinite(np.asarray(own, dtype=float)).any(axis=-1),
+                                 segmented, roll_time)
     return TemplateFigures(spacing=spacing, roll_distance=distance, roll_time=roll_time)
 
 
@@ -141,6 +153,7 @@ FIELD_LIMITS: Final[dict[str, Limit]] = {
     "vehicle.initial_yaw_rate": Limit(None, MAX_RATE, signed=True),
     "vehicle.length": Limit(None, MAX_VEHICLE_SIZE),
     "vehicle.width": Limit(None, MAX_VEHICLE_SIZE),
+    "vehicle.known_trip_speed": Limit(None, MAX_TRIP_SPEED),
     "occupant.chi": Limit(None, MAX_SEAT_OFFSET, signed=True),
     "occupant.rho": Limit(None, MAX_SEAT_OFFSET),
     "occupant.phi": Limit(None, MAX_SEAT_ANGLE, signed=True),
@@ -160,6 +173,7 @@ TEMPLATE_LIMITS: Final[dict[str, Limit]] = {
     "y": Limit(None, MAX_COORDINATE, signed=True),
     "roll": Limit(None, MAX_ROLL, signed=True),
     "yaw": Limit(None, MAX_YAW, signed=True),
+    "drag_factor": Limit(MIN_DRAG_FACTOR, MAX_DRAG_FACTOR),
 }
 """The limit of each field of a template."""
 

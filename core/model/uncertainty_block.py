@@ -40,7 +40,7 @@ _GROUPS: Final[dict[str, Quantity]] = {"templates.position": "length", "template
                                        "templates.yaw": "angle", "rest.position": "length"}
 _TEMPLATE_QUANTITY: Final[dict[str, Quantity]] = {"ds": "length", "x": "length",
                                                   "y": "length", "roll": "roll",
-                                                  "yaw": "angle"}
+                                                  "yaw": "angle", "drag_factor": "none"}
 
 
 def _number(value: object) -> bool:

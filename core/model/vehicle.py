@@ -1,6 +1,11 @@
 """The vehicle model, Eqs 1–10: path speed and distance, template times,
 path angle and position, roll and yaw angles and rates, roll-rate scale κ.
 
+A case whose templates give drag factors of their own (drag-factor
+segments, :mod:`otm.core.model.segments`) decelerates at μ_i g in each
+interval instead of Eqs 1–5's single μg; a case without them is computed by
+Eqs 1–5 exactly as written.
+
 Every function takes and returns SI and radians. Times run from trip (t = 0)
 to rest (t = t_f). All time functions accept scalars or numpy arrays.
 """
@@ -14,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .case import Case
+from .segments import interval_drag_factors, own_drag_factors, template_speeds, template_times
 from .units import G
 
 FloatArray = NDArray[np.float64]
@@ -154,9 +160,12 @@ class VehicleMotion:
     ``t`` template times, ``s`` cumulative arc length, ``x``/``y`` diagram
     positions, ``alpha`` path angles, ``roll``/``yaw`` angles,
     ``roll_rate``/``yaw_rate`` the discrete backward-difference rates (before
-    κ). Scalars: ``drag_factor``, ``trip_speed`` ṡ0, ``roll_time`` t_f,
-    ``roll_distance`` Δs, ``kappa`` (1 when scaling is off), ``kappa_eq10``
-    (κ of Eq 10 whether applied or not), ``path_model``.
+    κ), ``drag_factors`` μ_i of the interval arriving at each template
+    (entry 0: the case's μ), ``template_speed`` ṡ_i. Scalars: ``drag_factor``
+    (the case's μ), ``segmented`` (whether any template has a μ of its own),
+    ``trip_speed`` ṡ0, ``roll_time`` t_f, ``roll_distance`` Δs, ``kappa`` (1
+    when scaling is off), ``kappa_eq10`` (κ of Eq 10 whether applied or not),
+    ``path_model``.
     """
 
     def __init__(self, case: Case) -> None:
@@ -168,11 +177,26 @@ class VehicleMotion:
         self.x, self.y, self.ds, self.alpha = path.x, path.y, path.ds, path.alpha
         self.s = np.cumsum(self.ds)
         self.roll_distance = float(self.s[-1])
-        self.trip_speed = trip_speed(v.drag_factor, self.roll_distance)
-        self.roll_time = roll_time(v.drag_factor, self.trip_speed)
-        t = time_at_distance(self.s, v.drag_factor, self.trip_speed)
-        t[-1] = self.roll_time
+        own = own_drag_factors([tp.drag_factor for tp in case.templates])
+        self.segmented = bool(np.isfinite(own[1:]).any())
+        self.drag_factors = interval_drag_factors(v.drag_factor, own)
+        if self.segmented:
+            speeds = template_speeds(self.ds, self.drag_factors)
+            t = template_times(self.ds, speeds)
+            self.trip_speed = float(speeds[0])
+            self.roll_time = float(t[-1])
+        else:
+            self.trip_speed = trip_speed(v.drag_factor, self.roll_distance)
+            self.roll_time = roll_time(v.drag_factor, self.trip_speed)
+            t = time_at_distance(self.s, v.drag_factor, self.trip_speed)
+            t[-1] = self.roll_time
+            speeds = path_speed(t, v.drag_factor, self.trip_speed)
         self.t = t
+        self.template_speed = speeds
+        # Per interval k (template k to k + 1): speed, arc length and time at its
+        # start, and its deceleration μ_{k+1} g [m/s²].
+        self._seg_v, self._seg_s, self._seg_t = speeds[:-1], self.s[:-1], t[:-1]
+        self._seg_a = self.drag_factors[1:] * G
         self.roll = np.array([tp.roll for tp in case.templates], dtype=float)
         self.yaw = np.array([tp.yaw for tp in case.templates], dtype=float)
         self.roll_rate = backward_rates(t, self.roll, v.initial_roll_rate)
@@ -230,12 +254,22 @@ class VehicleMotion:
 
     # Eqs 4–5 ---------------------------------------------------------------
     def speed(self, t: ArrayLike) -> FloatArray:
-        """Path speed ṡ(t) [m/s], Eq. (4)."""
-        return path_speed(t, self.drag_factor, self.trip_speed)
+        """Path speed ṡ(t) [m/s], Eq. (4); with segments ṡ_{k} − μ_{k+1} g (t − t_k)."""
+        if not self.segmented:
+            return path_speed(t, self.drag_factor, self.trip_speed)
+        t = np.asarray(t, dtype=float)
+        k, _ = self.locate(t)
+        return self._seg_v[k] - self._seg_a[k] * (t - self._seg_t[k])
 
     def distance(self, t: ArrayLike) -> FloatArray:
-        """Arc length from trip s(t) [m], Eq. (5)."""
-        return path_distance(t, self.drag_factor, self.trip_speed)
+        """Arc length from trip s(t) [m], Eq. (5); with segments
+        s_k + ṡ_k τ − ½ μ_{k+1} g τ², τ = t − t_k."""
+        if not self.segmented:
+            return path_distance(t, self.drag_factor, self.trip_speed)
+        t = np.asarray(t, dtype=float)
+        k, _ = self.locate(t)
+        tau = t - self._seg_t[k]
+        return self._seg_s[k] + (self._seg_v[k] - 0.5 * self._seg_a[k] * tau) * tau
 
     # Eqs 6–9 ---------------------------------------------------------------
     def path_angle(self, t: ArrayLike) -> FloatArray:
