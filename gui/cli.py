@@ -26,7 +26,7 @@ from otm.core.analysis.plausibility import check
 from otm.core.files.casefile import read_example
 
 EXIT_USER_ERROR = 2
-COMMANDS = ("solve", "convert", "report", "uncertainty")
+COMMANDS = ("solve", "convert", "report", "uncertainty", "fit-drag")
 
 
 class UsageError(Exception):
@@ -162,6 +162,17 @@ def seed_argument(text: str) -> int:
     return value
 
 
+def speed_argument(text: str) -> float:
+    """``--trip-speed V``: a number greater than 0 (in the case's road-speed unit)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"{text} is not a speed greater than 0")
+    return value
+
+
 class ProgressLine:
     """``done of total draws`` on one line of stderr, rewritten in place at most
     every 0.2 s, when stderr is a terminal (and not at all otherwise)."""
@@ -255,8 +266,21 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     unc_p.add_argument("--keep", metavar="OUT",
                        help="also write the case with this run kept in it to OUT (.otm or "
                        ".xlsx; CASE itself to add the run to it); the application shows it")
+    fit_p = sub.add_parser("fit-drag", help="the drag factor that gives a known trip speed",
+                           description="Solve the case's single drag factor so that the "
+                           "model's trip speed (Eq 1) equals the known one: the case's "
+                           "vehicle.known_trip_speed, or --trip-speed. Intervals with a drag "
+                           "factor of their own keep it.")
+    _case_arguments(fit_p)
+    fit_p.add_argument("--trip-speed", type=speed_argument, default=None, metavar="V",
+                       help="the known trip speed in the case's units (mph for us, km/h for "
+                       "si); default: the case's vehicle.known_trip_speed")
+    fit_p.add_argument("--json", action="store_true",
+                       help="print one JSON object, SI units in the key names")
+    fit_p.add_argument("-o", "--output", metavar="OUT",
+                       help="also write the case with the fitted drag factor (.otm or .xlsx)")
     commands = {"solve": solve_p, "convert": convert_p, "report": report_p,
-                "uncertainty": unc_p}
+                "uncertainty": unc_p, "fit-drag": fit_p}
     return parser, commands
 
 
@@ -340,6 +364,36 @@ def run_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def run_fit_drag(args: argparse.Namespace) -> int:
+    """``otm fit-drag``: the single drag factor that gives the known trip speed."""
+    from otm.core.analysis.drag_fit import fit_drag_factor, fit_report, fit_to_json
+    from otm.core.files.jsonout import dumps
+    from otm.core.model.units import unit_system
+
+    out = check_output(args.output, "-o", (".otm", ".xlsx")) if args.output else None
+    case = load(args.case, args.example)
+    target = None if args.trip_speed is None else \
+        unit_system(case.units).to_si(args.trip_speed, "road_speed")
+    try:
+        fit = fit_drag_factor(case, target)
+    except CaseError as exc:
+        raise CaseError(exc.problems, source_name(args)) from None
+    warn_if_solvable(fit.case, source_name(args))
+    if args.json:
+        sys.stdout.write(dumps(fit_to_json(fit)) + "\n")
+    else:
+        sys.stdout.write(fit_report(fit, case.units))
+    if out is not None:
+        fitted = fit.case
+        if out.suffix.lower() == ".xlsx":
+            from otm.core.files.workbook import write_workbook
+
+            write_output(out, lambda: write_workbook(fitted, solve(fitted), out))
+        else:
+            write_output(out, lambda: save_case(fitted, out))
+    return 0
+
+
 def run_solve(args: argparse.Namespace) -> int:
     """``otm solve``: the tables as text, or JSON."""
     from otm.core.files.jsonout import dumps, result_to_json
@@ -412,6 +466,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return run_convert(args)
         if args.command == "report":
             return run_report(args)
+        if args.command == "fit-drag":
+            return run_fit_drag(args)
         return run_uncertainty(args)
     except CaseError as exc:
         print(describe_error(exc), file=sys.stderr)

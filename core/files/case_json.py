@@ -52,9 +52,9 @@ _DEFAULT_TOLERANCE_SI = 0.6  # [m]
 _TOP_FIELDS = {"format", "version", "title", "units", "vehicle", "path_input", "templates",
                "occupant", "slide", "rest", "uncertainty", "uncertainty_results"}
 _VEHICLE_FIELDS = {"drag_factor", "cg_height", "initial_roll_rate", "initial_yaw_rate",
-                   "scale_roll_rate", "path_model", "length", "width"}
+                   "scale_roll_rate", "path_model", "length", "width", "known_trip_speed"}
 _OCCUPANT_FIELDS = {"chi", "rho", "phi", "lateral", "height", "chi_dot", "gamma", "portal"}
-_TEMPLATE_FIELDS = {"ds", "x", "y", "roll", "yaw"}
+_TEMPLATE_FIELDS = {"ds", "x", "y", "roll", "yaw", "drag_factor"}
 
 
 class CaseWarning(UserWarning):
@@ -126,6 +126,13 @@ class _Reader:
             self.problem(where, f"{_show(value)} is not a finite number", row, key)
             return math.nan
         return self.system.to_si(number, quantity)
+
+    def optional(self, data: dict[str, Any], key: str, where: str, quantity: Quantity,
+                 row: int | None = None) -> float | None:
+        """The SI value of an optional ``data[key]``; None if it is absent or null."""
+        if data.get(key) is None:
+            return None
+        return self.number(data, key, where, quantity, row=row)
 
     def choice(self, data: dict[str, Any], key: str, where: str, options: tuple[str, ...],
                default: str) -> str:
@@ -218,6 +225,8 @@ def case_from_dict(data: object, source: str | None = None) -> tuple[Case, list[
                             "interpolated"),
         length=r.number(veh, "length", "vehicle.length", "length", Vehicle.length),
         width=r.number(veh, "width", "vehicle.width", "length", Vehicle.width),
+        known_trip_speed=r.optional(veh, "known_trip_speed", "vehicle.known_trip_speed",
+                                    "speed"),
     )
     path_input = r.choice(data, "path_input", "path_input", PATH_INPUTS, "ds_y")
     templates = _templates(r, data.get("templates"), path_input)
@@ -301,6 +310,7 @@ def _templates(r: _Reader, rows: object, path_input: str) -> list[Template]:
             yaw=r.number(row, "yaw", f"{here}, yaw", "angle", row=i),
             ds=first if lead == "ds" else None,
             x=first if lead == "x" else None,
+            drag_factor=r.optional(row, "drag_factor", f"{here}, drag_factor", "none", row=i),
         ))
     return out
 

@@ -51,12 +51,17 @@ def _band(b: Band) -> dict[str, Any]:
 def result_to_json(result: Result) -> dict[str, Any]:
     """The solved case as plain JSON data (null for a number that does not exist)."""
     v = result.vehicle
+    segmented = any(tp.drag_factor is not None for tp in result.case.templates)
     templates = [{
         "t_s": r.t, "dt_s": r.dt, "ds_m": r.ds, "x_m": r.x, "y_m": r.y, "speed_mps": r.speed,
         "path_angle_deg": float(np.degrees(r.path_angle)), "roll_deg": float(np.degrees(r.roll)),
         "roll_rate_dps": float(np.degrees(r.roll_rate)), "yaw_deg": float(np.degrees(r.yaw)),
         "yaw_rate_dps": float(np.degrees(r.yaw_rate)), "path_x_m": r.path_x, "path_y_m": r.path_y,
+        **({"drag_factor": _num(r.drag_factor)} if segmented else {}),
     } for r in result.templates]
+    known = result.case.vehicle.known_trip_speed
+    check = {} if known is None else {"known_trip_speed_mps": known,
+                                      "trip_speed_difference_mps": v.trip_speed - known}
     solutions = [{
         "eject_time_s": s.t, "roll_number": s.roll_number,
         "roll_angle_deg": float(np.degrees(s.roll)), "vehicle_distance_m": s.vehicle_distance,
@@ -77,7 +82,7 @@ def result_to_json(result: Result) -> dict[str, Any]:
         "vehicle": {
             "trip_speed_mps": v.trip_speed, "roll_time_s": v.roll_time,
             "roll_distance_m": v.roll_distance, "roll_rate_scale": v.roll_rate_scale,
-            "path_end_x_m": v.path_end_x, "path_end_y_m": v.path_end_y,
+            "path_end_x_m": v.path_end_x, "path_end_y_m": v.path_end_y, **check,
         },
         "templates": templates,
         "solutions": solutions,

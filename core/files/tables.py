@@ -103,6 +103,8 @@ TEMPLATE_COLUMNS: tuple[Column, ...] = (
     Column("yaw_rate", "dψ/dt", "yaw rate ψ̇ (backward difference)", "rate", 1),
     Column("path_x", "x model", "the model's CG position along e_F1 at t", "length", 1),
     Column("path_y", "y model", "the model's CG position along e_F2 at t", "length", 1),
+    Column("drag_factor", "μ", "drag factor of the interval arriving at the template "
+           "(blank: the case's drag factor)", "none", 2, editable=True),
 )
 
 TABLE1_KEYS = ("point", "dt", "ds", "y", "speed", "path_angle", "roll", "roll_rate", "yaw",
@@ -143,11 +145,15 @@ def columns(table: tuple[Column, ...], keys: tuple[str, ...]) -> tuple[Column, .
     return tuple(by_key[k] for k in keys)
 
 
-def template_columns(path_input: str) -> tuple[Column, ...]:
-    """Table 1's columns for a case that gives Δs and y, or x and y."""
-    keys = TABLE1_KEYS if path_input != "xy" else (
+def template_columns(path_input: str, segments: bool = False) -> tuple[Column, ...]:
+    """Table 1's columns for a case that gives Δs and y, or x and y; with
+    ``segments`` the drag factor μ of each interval after the speed."""
+    keys: tuple[str, ...] = TABLE1_KEYS if path_input != "xy" else (
         "point", "dt", "x", "y", "ds", "speed", "path_angle", "roll", "roll_rate", "yaw",
         "yaw_rate")
+    if segments:
+        at = keys.index("speed") + 1
+        keys = (*keys[:at], "drag_factor", *keys[at:])
     return columns(TEMPLATE_COLUMNS, keys)
 
 

@@ -3,9 +3,11 @@ layouts, aligned, in the case's units."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from ..model.result import Result
+from ..model.segments import drag_factor_runs
 from ..model.units import unit_system
 from .tables import (
     SOLUTION_COLUMNS,
@@ -43,6 +45,41 @@ def direction_name(direction: float) -> str:
         "right-side (passenger-side) leading"
 
 
+def segments_sentence(result: Result) -> str | None:
+    """The drag factors of a case with segments, interval by interval ("Drag
+    factors: μ 0.50 from template 0 to 7, 0.70 from 7 to 16."); None without."""
+    rows = result.templates
+    if all(tp.drag_factor is None for tp in result.case.templates) or len(rows) < 2:
+        return None
+    runs = drag_factor_runs([math.nan, *(r.drag_factor for r in rows[1:])])
+    parts = [f"{mu:.2f} from template {a} to {b}" if k == 0 else f"{mu:.2f} from {a} to {b}"
+             for k, (a, b, mu) in enumerate(runs)]
+    return f"Drag factors: μ {', '.join(parts)}."
+
+
+def known_speed_sentence(result: Result) -> str | None:
+    """The reconstruction's trip speed beside the model's, with the difference,
+    in the case's units; None when the case gives none."""
+    known = result.case.vehicle.known_trip_speed
+    if known is None:
+        return None
+    system = unit_system(result.case.units)
+    road = system.label("road_speed")
+    model = result.vehicle.trip_speed
+
+    def show(value: float) -> str:
+        return format_number(system.from_si(value, "road_speed"), 1)
+
+    diff = model - known
+    side = "above" if diff > 0 else "below"
+    rel = f"{abs(diff) / known:.1%}" if known > 0 else "—"
+    return (f"Known trip speed {show(known)} {road} (reconstruction); the model's is "
+            f"{show(model)} {road}, {show(abs(diff))} {road} ({rel}) {side} it."
+            if show(abs(diff)) != "0.0" else
+            f"Known trip speed {show(known)} {road} (reconstruction); the model's is "
+            f"{show(model)} {road}, the same.")
+
+
 def solve_report(result: Result) -> str:
     """Table 1, the vehicle summary and Table 2 of a solved case, as text."""
     case, v = result.case, result.vehicle
@@ -55,7 +92,8 @@ def solve_report(result: Result) -> str:
 
     out = [case.title or "(untitled case)", ""]
     out.append("Table 1: vehicle templates")
-    cols = template_columns(case.path_input)
+    segments = segments_sentence(result)
+    cols = template_columns(case.path_input, segments is not None)
     out += table(cols, result.templates, case.units, table1_sum_texts(cols, v, system))
     out.append("")
     out.append(f"Trip speed {show(v.trip_speed, 'road_speed', 1)} {road}, "
@@ -63,6 +101,7 @@ def solve_report(result: Result) -> str:
                f"roll distance {show(v.roll_distance, 'length', 1)} {length}, "
                f"{abs(v.total_roll) / 6.283185307179586:.2f} rolls, "
                f"{direction_name(v.roll_direction)}.")
+    out += [line for line in (segments, known_speed_sentence(result)) if line]
     kappa = (f"roll-rate scale κ = {v.roll_rate_scale_eq10:.5f} (applied)"
              if case.vehicle.scale_roll_rate else
              f"roll-rate scale κ = 1 (off; Eq 10 would give {v.roll_rate_scale_eq10:.5f})")
@@ -101,4 +140,5 @@ def solve_report(result: Result) -> str:
     return "\n".join(out) + "\n"
 
 
-__all__ = ["TEMPLATE_COLUMNS", "direction_name", "solve_report", "table"]
+__all__ = ["TEMPLATE_COLUMNS", "direction_name", "known_speed_sentence", "segments_sentence",
+           "solve_report", "table"]

@@ -16,7 +16,7 @@ import os
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Final, Literal
 
 from openpyxl.utils import column_index_from_string, get_column_letter
 
@@ -132,10 +132,11 @@ _SPEED_UNITS = {"ft/s": FOOT, "fps": FOOT, "m/s": 1.0}
 _RATE_UNITS = {"deg/s": math.pi / 180.0, "°/s": math.pi / 180.0, "rad/s": 1.0}
 _UNITS_OF: dict[str, dict[str, float]] = {
     "length": _LENGTH_UNITS, "roll": _ROLL_UNITS, "angle": _ANGLE_UNITS,
-    "speed": _SPEED_UNITS, "rate": _RATE_UNITS}
+    "speed": _SPEED_UNITS, "rate": _RATE_UNITS, "none": {"-": 1.0, "–": 1.0, "g": 1.0}}
 _ALL_UNITS = {u for table in _UNITS_OF.values() for u in table}
 _UNIT_NAMES_SHOWN = {"length": "ft, m, cm, mm or in", "roll": "roll #, rolls, deg or rad",
-                     "angle": "deg or rad", "speed": "ft/s or m/s", "rate": "deg/s or rad/s"}
+                     "angle": "deg or rad", "speed": "ft/s or m/s", "rate": "deg/s or rad/s",
+                     "none": "none (a drag factor is a number, or in g)"}
 
 
 def _unit_factor(quantity: Quantity, unit: str) -> float | None:
@@ -160,17 +161,24 @@ def _split_header(text: str) -> tuple[str, str | None]:
 
 # -- reading: the template table -------------------------------------------------------
 
-Field = Literal["ds", "x", "y", "roll", "yaw"]
+Field = Literal["ds", "x", "y", "roll", "yaw", "drag_factor"]
 _FIELD_QUANTITY: dict[str, Quantity] = {"ds": "length", "x": "length", "y": "length",
-                                        "roll": "roll", "yaw": "angle"}
-_FIELD_NAMES = {"ds": "Δs", "x": "x", "y": "y", "roll": "roll", "yaw": "yaw"}
+                                        "roll": "roll", "yaw": "angle", "drag_factor": "none"}
+_FIELD_NAMES = {"ds": "Δs", "x": "x", "y": "y", "roll": "roll", "yaw": "yaw",
+                "drag_factor": "μ"}
+_OPTIONAL: Final = ("drag_factor",)
+"""Template columns a sheet may leave out, and whose cells may be blank (the
+interval's drag factor: blank is the case's)."""
 _WEAK_WORDS = {"distance", "arc", "segment"}
 """Names that may mean Δs, or a cumulative distance: a column named Δs wins over them."""
 _FIELD_WORDS: dict[str, Field] = {
     "δs": "ds", "ds": "ds", "distance": "ds", "delta s": "ds", "deltas": "ds", "arc": "ds",
     "δ s": "ds",
     "segment": "ds", "x": "x", "longitudinal": "x", "y": "y", "lateral": "y", "θ": "roll",
-    "roll": "roll", "theta": "roll", "ψ": "yaw", "yaw": "yaw", "psi": "yaw", "heading": "yaw"}
+    "roll": "roll", "theta": "roll", "ψ": "yaw", "yaw": "yaw", "psi": "yaw", "heading": "yaw",
+    "μ": "drag_factor", "mu": "drag_factor", "drag factor": "drag_factor",
+    "drag_factor": "drag_factor", "drag": "drag_factor", "μ drag": "drag_factor",
+    "drag factor μ": "drag_factor", "deceleration factor": "drag_factor"}
 _DERIVED_WORDS = {"#", "no", "point", "pt", "template", "t", "time", "δt", "dt", "delta t",
                   "ṡ", "speed", "velocity", "v", "α", "alpha", "path angle", "κ", "kappa",
                   "rate", "rates", "model", "note", "notes", "comment", "comments", "remarks"}
@@ -333,7 +341,9 @@ def _read_table(sheet: str, rows: Sequence[Sequence[_Cell]], header: int,
             where = f"{sheet}!{get_column_letter(j + 1)}{number + 1}"
         quantity = _FIELD_QUANTITY[what]
         if unit is None or not unit.strip():
-            if quantity == "length":
+            if quantity == "none":
+                units[what] = ("", 1.0, False)
+            elif quantity == "length":
                 units[what] = (system.label("length"), system.factor("length"), True)
             else:
                 label = "roll #" if quantity == "roll" else "deg"
@@ -370,7 +380,7 @@ def _read_table(sheet: str, rows: Sequence[Sequence[_Cell]], header: int,
         if name not in chosen:
             problems.append(Problem(head_where, f"the header row has no {_FIELD_NAMES[name]} "
                                     "column"))
-    columns = {k: v for k, v in chosen.items() if k in (lead, "y", "roll", "yaw")}
+    columns = {k: v for k, v in chosen.items() if k in (lead, "y", "roll", "yaw", *_OPTIONAL)}
     missing = [k for k in (lead, "y", "roll", "yaw") if k not in columns]
     table = _Table(sheet, number, lead, columns,
                    {k: v for k, v in units.items() if k in columns}, problems=problems,
@@ -388,7 +398,7 @@ def _read_table(sheet: str, rows: Sequence[Sequence[_Cell]], header: int,
         if i + 1 in hidden:
             skipped.append(i + 1)
             continue
-        if _is_sum_row(cells, table):
+        if _is_sum_row({k: c for k, c in cells.items() if k not in _OPTIONAL}, table):
             notes.append(f"{sheet}!A{i + 1}: row {i + 1} holds the sums of the columns above "
                          "it (a total row): it is not a template, and reading stops there")
             break
@@ -408,7 +418,10 @@ def _read_table(sheet: str, rows: Sequence[Sequence[_Cell]], header: int,
                 table.covered.add((index, name))
             elif got is not None:
                 values[name] = got
-                table.add(name, got)
+                if name not in _OPTIONAL:
+                    table.add(name, got)
+            elif name in _OPTIONAL:
+                continue
             elif name == "ds" and index == 0:
                 values[name] = 0.0
                 table.add(name, 0.0)
@@ -900,7 +913,8 @@ def _template(table: _Table, values: dict[str, float]) -> Template:
     lead = si(table.lead)
     return Template(y=si("y"), roll=si("roll"), yaw=si("yaw"),
                     ds=lead if table.lead == "ds" else None,
-                    x=lead if table.lead == "x" else None)
+                    x=lead if table.lead == "x" else None,
+                    drag_factor=si("drag_factor") if "drag_factor" in values else None)
 
 
 def _stand_in(templates: tuple[Template, ...], path_input: str, system: UnitSystem) -> Case:

@@ -230,9 +230,10 @@ class _Writer:
 
     def _templates_sheet(self, ws: Any) -> None:
         case, result, system = self.case, self.result, self.system
-        cols = template_columns(case.path_input)
-        inputs = {"x", "y", "roll", "yaw"} if case.path_input == "xy" else \
-            {"ds", "y", "roll", "yaw"}
+        segments = any(tp.drag_factor is not None for tp in case.templates)
+        cols = template_columns(case.path_input, segments)
+        inputs = {"x", "y", "roll", "yaw", "drag_factor"} if case.path_input == "xy" else \
+            {"ds", "y", "roll", "yaw", "drag_factor"}
         length = system.label("length")
         self.title_block(ws, f"Table 1: vehicle templates, lengths in {length}, angles in "
                          "degrees, roll in roll numbers; shaded columns are the inputs")

@@ -271,8 +271,7 @@ def validate(case: Case) -> list[Problem]:
     need("vehicle.length", v.length, positive=True, quantity="length")
     need("vehicle.width", v.width, positive=True, quantity="length")
     if v.known_trip_speed is not None:
-        need("vehicle.known_trip_speed", v.known_trip_speed, positive=True,
-             quantity="road_speed")
+        need("vehicle.known_trip_speed", v.known_trip_speed, positive=True, quantity="speed")
     if not isinstance(v.scale_roll_rate, bool):
         problems.append(Problem("vehicle.scale_roll_rate", "must be true or false"))
     if v.path_model not in PATH_MODELS:

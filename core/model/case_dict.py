@@ -74,9 +74,12 @@ def case_to_dict(case: Case) -> dict[str, Any]:
     templates = []
     for tp in case.templates:
         first = tp.x if lead == "x" else tp.ds
-        templates.append({lead: out(first if first is not None else math.nan, "length"),
-                          "y": out(tp.y, "length"), "roll": out(tp.roll, "roll"),
-                          "yaw": out(tp.yaw, "angle")})
+        row = {lead: out(first if first is not None else math.nan, "length"),
+               "y": out(tp.y, "length"), "roll": out(tp.roll, "roll"),
+               "yaw": out(tp.yaw, "angle")}
+        if tp.drag_factor is not None:  # written only when set: older files stay as they were
+            row["drag_factor"] = out(tp.drag_factor, "none")
+        templates.append(row)
     data: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
@@ -102,6 +105,8 @@ def case_to_dict(case: Case) -> dict[str, Any]:
         "rest": {"x": out(case.rest.x, "length"), "y": out(case.rest.y, "length"),
                  "tolerance": out(case.rest.tolerance, "length")},
     }
+    if v.known_trip_speed is not None:
+        data["vehicle"]["known_trip_speed"] = out(v.known_trip_speed, "speed")
     if case.uncertainty is not None:
         data["uncertainty"] = case.uncertainty
     return data

@@ -6,6 +6,7 @@ here, in SI and radians, so no view computes physics.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +29,9 @@ class TemplateRow:
     the previous template [s]; ds : Δs [m]; x, y : diagram position [m];
     speed : ṡ [m/s]; path_angle : α [rad]; roll : θ [rad]; roll_rate : θ̇,
     backward difference before κ [rad/s]; yaw : ψ [rad]; yaw_rate : ψ̇ [rad/s];
-    path_x, path_y : the model's integrated CG position at t [m].
+    path_x, path_y : the model's integrated CG position at t [m];
+    drag_factor : μ_i of the interval arriving at the template [-] (the
+    case's μ unless the template has its own; NaN for the trip point).
     """
 
     point: int
@@ -45,6 +48,7 @@ class TemplateRow:
     yaw_rate: float
     path_x: float
     path_y: float
+    drag_factor: float = math.nan
 
     @property
     def roll_number(self) -> float:

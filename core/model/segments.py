@@ -73,3 +73,18 @@ def template_times(ds: ArrayLike, speeds: ArrayLike) -> FloatArray:
 def own_drag_factors(values: Sequence[float | None]) -> FloatArray:
     """Templates' own drag factors as an array, NaN where a template has none."""
     return np.array([np.nan if v is None else v for v in values], dtype=float)
+
+
+def drag_factor_runs(mu: Sequence[float]) -> list[tuple[int, int, float]]:
+    """The intervals of equal drag factor as (first template, last template, μ):
+    consecutive intervals with the same μ_i (``mu[1:]``, as
+    :func:`interval_drag_factors` gives them) joined, e.g. [(0, 7, 0.5),
+    (7, 16, 0.7)] for μ 0.5 up to template 7 and 0.7 from there to rest."""
+    runs: list[tuple[int, int, float]] = []
+    for i in range(1, len(mu)):
+        value = float(mu[i])
+        if runs and runs[-1][2] == value:
+            runs[-1] = (runs[-1][0], i, value)
+        else:
+            runs.append((i - 1, i, value))
+    return runs

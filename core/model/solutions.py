@@ -331,7 +331,8 @@ def _templates(model: EjectionModel) -> tuple[tuple[TemplateRow, ...], VehicleSu
         rest_y=float(veh.y[-1]), roll_direction=veh.roll_direction)
     columns = {"t": veh.t, "dt": dt, "ds": veh.ds, "x": veh.x, "y": veh.y, "speed": speed,
                "path_angle": veh.alpha, "roll": veh.roll, "roll_rate": veh.roll_rate,
-               "yaw": veh.yaw, "yaw_rate": veh.yaw_rate, "path_x": px, "path_y": py}
+               "yaw": veh.yaw, "yaw_rate": veh.yaw_rate, "path_x": px, "path_y": py,
+               "drag_factor": np.concatenate([[np.nan], veh.drag_factors[1:]])}
     # Positional, in TemplateRow's field order after ``point``: keywords cost more.
     values = zip(*(np.asarray(columns[name], dtype=float).tolist()
                    for name in _TEMPLATE_FIELDS[1:]), strict=True)
