@@ -38,6 +38,7 @@ from otm.core import Case, CaseError, Problem, Result, save_case, solve
 from otm.core.analysis.plausibility import check
 from otm.core.files.casefile import read_case_for_editing, read_example
 from otm.core.files.tables import format_number
+from otm.core.files.text import known_speed_note
 from otm.core.model.edit import new_case
 from otm.core.model.units import Quantity, unit_system
 from otm.resources import resource
@@ -166,7 +167,7 @@ class MainWindow(QMainWindow):
         window), the template table tall enough for its rows and Σ, the
         trajectory under it; Table 2 as tall as its rows; the plots the rest."""
         self.resize(width, height)
-        left = min(max(575, int(width * 0.33)), 760)
+        left = min(max(575, int(width * 0.33), self.templates.content_width()), 760)
         self.resizeDocks([self.templates_dock], [left], Qt.Orientation.Horizontal)
         column = height - self.menuBar().sizeHint().height() - self.statusBar().sizeHint().height()
         templates = min(self.templates.content_height() + 48,  # dock title and tabs
@@ -330,7 +331,8 @@ class MainWindow(QMainWindow):
             return format_number(units.from_si(value, quantity), decimals)
 
         self.status.setText(
-            f"Trip speed {show(v.trip_speed, 'road_speed')} {units.label('road_speed')} · "
+            f"Trip speed {show(v.trip_speed, 'road_speed')} {units.label('road_speed')}"
+            f"{known_speed_note(result)} · "
             f"roll time {v.roll_time:.2f} s over {show(v.roll_distance, 'length')} {length} · "
             f"κ = {v.roll_rate_scale:.4f} · the model's path ends at "
             f"({show(v.path_end_x, 'length')}, {show(v.path_end_y, 'length')}) {length}, "

@@ -45,6 +45,7 @@ from otm.core.model.edit import get_field, set_field
 from otm.core.model.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
+from .known_speed import KnownSpeedEdit
 from .labels import SteadyLabel
 from .plausibility import WARNING_COLOR, warnings_of
 
@@ -409,6 +410,11 @@ class ParametersPanel(QWidget):
                   "through every template")
         self._add_number(form, "vehicle.length")
         self._add_number(form, "vehicle.width")
+        known = KnownSpeedEdit(unit_system(self.document.case.units))
+        known.editingFinished.connect(self._on_known_speed_edited)
+        self._add(form, "vehicle.known_trip_speed", "Known trip speed", known,
+                  "The trip speed found by the reconstruction (mph or km/h, as the case's "
+                  "units), to check the model's (Eq 1) against; blank if not known")
         return box
 
     def _occupant_group(self) -> QGroupBox:
@@ -505,6 +511,17 @@ class ParametersPanel(QWidget):
         with self._editing(widget):
             self.document.edit(set_field(self.document.case, "title", widget.text()), "Title")
 
+    def _on_known_speed_edited(self) -> None:
+        widget = self.fields["vehicle.known_trip_speed"]
+        assert isinstance(widget, KnownSpeedEdit)
+        usable, value = widget.typed()
+        if usable:
+            with self._editing(widget):
+                self.document.edit(set_field(self.document.case, "vehicle.known_trip_speed",
+                                             value), "Known trip speed")
+        self._messages = None  # the mark of the text typed, shown now
+        self._mark_fields(self.document.problems)
+
     def _on_kappa_edited(self, checked: bool) -> None:
         self.document.edit(set_field(self.document.case, "vehicle.scale_roll_rate", checked),
                            "Scale roll rate")
@@ -543,6 +560,10 @@ class ParametersPanel(QWidget):
                 widget.show_value(str(get_field(case, path)))
             elif isinstance(widget, QCheckBox):
                 widget.setChecked(bool(get_field(case, path)))
+            elif isinstance(widget, KnownSpeedEdit):
+                widget.set_system(system)
+                if not widget.mistake:  # a text that is no speed stays until it is fixed
+                    widget.show_si(case.vehicle.known_trip_speed)
             elif isinstance(widget, QLineEdit) and widget.text() != case.title:
                 widget.setText(case.title)
                 widget.setCursorPosition(0)  # a long title shows its beginning
@@ -562,6 +583,9 @@ class ParametersPanel(QWidget):
     def _mark_fields(self, problems: list[Problem]) -> None:
         """Red the fields ``problems`` name, amber those the warnings name."""
         messages: dict[str, list[str]] = {}
+        for path, widget in self.fields.items():
+            if isinstance(widget, KnownSpeedEdit) and widget.mistake:
+                messages[path] = [widget.mistake]
         for problem in problems:
             for path in _paths_of(problem.where):
                 messages.setdefault(path, []).append(problem.message)

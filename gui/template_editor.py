@@ -37,6 +37,8 @@ from PySide6.QtCore import (
 )
 from PySide6.QtGui import (
     QAction,
+    QFont,
+    QFontMetrics,
     QGuiApplication,
     QKeyEvent,
     QKeySequence,
@@ -137,7 +139,19 @@ class TemplateTableView(QTableView):
         model.modelAboutToBeReset.connect(self._remember_current)
         model.modelReset.connect(self._after_reset)
         model.headerDataChanged.connect(self.fit_columns)
+        model.document.result_changed.connect(self._widen_columns)
         self.fit_columns()
+
+    def _widen_columns(self, _result: object = None) -> None:
+        """Refit when a result's numbers need wider columns than the last fit gave
+        (the first result after "—", a speed of three digits); never narrower, so
+        that the table does not jump as edits come and go."""
+        before = list(self._content_widths)
+        self.fit_columns()
+        if len(before) == len(self._content_widths):
+            self._content_widths = [max(a, b) for a, b in zip(before, self._content_widths,
+                                                               strict=True)]
+            self._spread_columns()
 
     def _remember_current(self) -> None:
         current = self.currentIndex()
@@ -157,6 +171,9 @@ class TemplateTableView(QTableView):
         """
         model = self.table_model()
         metrics = self.fontMetrics()
+        bold_font = QFont(self.font())
+        bold_font.setBold(True)
+        bold = QFontMetrics(bold_font)
         pad = 2 * self.style().pixelMetric(self.style().PixelMetric.PM_HeaderMargin) + 4
         widths = []
         for column in range(model.columnCount()):
@@ -164,7 +181,10 @@ class TemplateTableView(QTableView):
                 str(model.headerData(column, Qt.Orientation.Horizontal)))
             for row in range(model.rowCount()):
                 text = str(model.data(model.index(row, column)) or "")
-                widest = max(widest, metrics.horizontalAdvance(text) + 4)
+                shown = bold if row == model.sum_row else metrics  # the Σ row is bold
+                widest = max(widest, shown.horizontalAdvance(text) + 4)
+            if model.columns[column].key == "drag_factor":  # room for a μ typed later
+                widest = max(widest, metrics.horizontalAdvance("0.00") + 4)
             widths.append(widest + pad)
         self._content_widths = widths
         self._spread_columns()
@@ -491,7 +511,16 @@ class TemplateEditor(QWidget):
         spacer = QWidget(self.toolbar)
         spacer.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
         self.toolbar.addWidget(spacer)
+        self.drag_factor_action = QAction("μ", self)
+        self.drag_factor_action.setCheckable(True)
+        self.drag_factor_action.setToolTip(
+            "Show the μ column: each interval's own drag factor (blank: the case's); "
+            "it stays while a template has one")
+        self.drag_factor_action.toggled.connect(self._on_drag_factor_toggled)
+        self.toolbar.addAction(self.drag_factor_action)
         self.toolbar.addWidget(self.path_input_combo)
+        self.model.modelReset.connect(self._show_drag_factor_state)
+        self._show_drag_factor_state()
 
         self.status_label = QLabel(self)
         self.problems_list = QListWidget(self)
@@ -533,6 +562,25 @@ class TemplateEditor(QWidget):
         clear) at ``pos`` in the table's viewport."""
         self._update_actions()
         self.context_menu.popup(self.view.viewport().mapToGlobal(pos))
+
+    def _on_drag_factor_toggled(self, checked: bool) -> None:
+        self.model.show_drag_factor_column(checked)
+        self._show_drag_factor_state()
+
+    def _show_drag_factor_state(self) -> None:
+        shown = self.model.drag_factor_column
+        if self.drag_factor_action.isChecked() != shown:
+            blocker = QSignalBlocker(self.drag_factor_action)
+            self.drag_factor_action.setChecked(shown)
+            del blocker
+
+    def content_width(self) -> int:
+        """The width [px] that shows every column of the table without scrolling."""
+        view = self.view
+        columns = sum(view.horizontalHeader().sectionSize(c)
+                      for c in range(self.model.columnCount()))
+        return (columns + view.verticalHeader().sizeHint().width() + 2 * view.frameWidth()
+                + view.verticalScrollBar().sizeHint().width() + 8)
 
     def content_height(self) -> int:
         """The height [px] that shows the toolbar, every row and Σ of the table

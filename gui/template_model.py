@@ -7,6 +7,10 @@ editable; the derived columns (Δt, ṡ, α, θ̇, ψ̇, and Δs when positions 
 typed) come from the document's last :class:`~otm.core.model.result.Result`, on a grey
 background, faded and italic while that result is older than the case.
 
+The μ column is the drag factor of the interval arriving at each template
+(:mod:`otm.core.model.segments`): blank is the case's drag factor, and
+clearing a cell gives the interval the case's drag factor back.
+
 Everything is shown in the case's unit system (:mod:`otm.core.model.units`) and stored
 in SI: typed text is parsed here, in display units, and written through
 :meth:`otm.gui.document.Document.edit` with :func:`otm.core.model.edit.set_template_values`.
@@ -35,7 +39,7 @@ from PySide6.QtGui import QColor, QFont, QGuiApplication, QPalette
 from otm.core import Case, Problem
 from otm.core.analysis.plausibility import PlausibilityWarning
 from otm.core.files.tables import Column, format_number, table1_sums, template_columns
-from otm.core.model.edit import TEMPLATE_FIELDS, set_template_values
+from otm.core.model.edit import OPTIONAL_TEMPLATE_FIELDS, TEMPLATE_FIELDS, set_template_values
 from otm.core.model.units import SI, US, Quantity, UnitSystem, tidy, unit_system
 
 from .document import Document
@@ -60,10 +64,16 @@ _NAN_MESSAGE = f"{math.nan!r} is not a finite number"
 a number``, is shown as it is)."""
 
 
+def has_segments(case: Case) -> bool:
+    """Whether a template of ``case`` has a drag factor of its own."""
+    return any(tp.drag_factor is not None for tp in case.templates)
+
+
 def input_keys(path_input: str) -> tuple[str, ...]:
-    """The template fields a user types for ``path_input`` ("ds_y" or "xy")."""
+    """The template fields a user types for ``path_input`` ("ds_y" or "xy"); the
+    last, the interval's drag factor μ, may be left blank (the case's)."""
     lead = "x" if path_input == "xy" else "ds"
-    return (lead, "y", "roll", "yaw")
+    return (lead, "y", "roll", "yaw", "drag_factor")
 
 
 def full_text(value: float | None) -> str:
@@ -132,7 +142,9 @@ class TemplateTableModel(QAbstractTableModel):
         super().__init__(parent)
         self.document = document
         self._case = document.case
-        self._columns = template_columns(self._case.path_input)
+        self._mu_wanted = False
+        """Whether the user asked for the μ column (a case with segments always has it)."""
+        self._columns = self._columns_of(self._case)
         self._system = self._system_of(self._case)
         self._problems: dict[tuple[int, str], list[str]] = {}
         self._warned: dict[tuple[int, str], list[str]] = {}
@@ -286,7 +298,7 @@ class TemplateTableModel(QAbstractTableModel):
             template = self._case.templates[row]
             # An edit changes one template: the others' typed texts are reused.
             here = row_drafts.get(row, {})
-            typed_key = (row, template, system.name, self._case.path_input,
+            typed_key = (row, template, system.name, self._case.path_input, self._mu_wanted,
                          tuple(sorted(here.items())))
             typed_texts = typed_cache.get(typed_key)
             if typed_texts is None:
@@ -554,13 +566,36 @@ class TemplateTableModel(QAbstractTableModel):
             return False
         key = self._columns[column].key
         old = self.input_value(row, key)
-        if old is None:
-            return False
+        if old is None:  # a blank μ typed blank again
+            return key in OPTIONAL_TEMPLATE_FIELDS and math.isnan(value)
         if math.isnan(old) or math.isnan(value):
             return math.isnan(old) and math.isnan(value)
         quantity = self._columns[column].quantity
         return full_text(self._system.from_si(old, quantity)) == \
             full_text(self._system.from_si(value, quantity))
+
+    # The μ column -----------------------------------------------------------
+    def _columns_of(self, case: Case) -> tuple[Column, ...]:
+        if has_segments(case):
+            self._mu_wanted = True  # clearing the last μ keeps the column
+        return template_columns(case.path_input, self._mu_wanted)
+
+    @property
+    def drag_factor_column(self) -> bool:
+        """Whether the μ column (each interval's drag factor) is shown."""
+        return self.column_of("drag_factor") is not None
+
+    def show_drag_factor_column(self, wanted: bool) -> None:
+        """Show the μ column, or hide it (it stays while a template has a μ)."""
+        self._mu_wanted = wanted
+        columns = self._columns_of(self._case)
+        if columns == self._columns:
+            return
+        self.beginResetModel()
+        self._columns = columns
+        self._grid = None
+        self.endResetModel()
+        self._shown = None
 
     # Keeping up with the document ----------------------------------------
     @staticmethod
@@ -574,11 +609,12 @@ class TemplateTableModel(QAbstractTableModel):
         self._grid = None
         old = self._case
         reshape = (len(case.templates) != len(old.templates)
-                   or case.path_input != old.path_input)
+                   or case.path_input != old.path_input
+                   or self._columns != self._columns_of(case))
         if reshape:
             self.beginResetModel()
         self._case = case
-        self._columns = template_columns(case.path_input)
+        self._columns = self._columns_of(case)
         self._system = self._system_of(case)
         self._collect_problems()
         if reshape:

@@ -147,13 +147,13 @@ def columns(table: tuple[Column, ...], keys: tuple[str, ...]) -> tuple[Column, .
 
 def template_columns(path_input: str, segments: bool = False) -> tuple[Column, ...]:
     """Table 1's columns for a case that gives Δs and y, or x and y; with
-    ``segments`` the drag factor μ of each interval after the speed."""
+    ``segments`` the drag factor μ of each interval last (after the inputs
+    Δs, y, θ, ψ, so that a block of them pasted from a sheet lands as before)."""
     keys: tuple[str, ...] = TABLE1_KEYS if path_input != "xy" else (
         "point", "dt", "x", "y", "ds", "speed", "path_angle", "roll", "roll_rate", "yaw",
         "yaw_rate")
     if segments:
-        at = keys.index("speed") + 1
-        keys = (*keys[:at], "drag_factor", *keys[at:])
+        keys = (*keys, "drag_factor")
     return columns(TEMPLATE_COLUMNS, keys)
 
 

@@ -80,6 +80,21 @@ def known_speed_sentence(result: Result) -> str | None:
             f"{show(model)} {road}, the same.")
 
 
+def known_speed_note(result: Result) -> str:
+    """The known trip speed and the model's difference from it, short, for a
+    line that already gives the model's trip speed (" (known 72.0 mph, +3.5)");
+    "" when the case gives none."""
+    known = result.case.vehicle.known_trip_speed
+    if known is None:
+        return ""
+    system = unit_system(result.case.units)
+    diff = system.from_si(result.vehicle.trip_speed - known, "road_speed")
+    shown = format_number(diff, 1)
+    sign = "+" if shown != "0.0" and diff > 0 else ""
+    return (f" (known {format_number(system.from_si(known, 'road_speed'), 1)} "
+            f"{system.label('road_speed')}, {sign}{shown})")
+
+
 def solve_report(result: Result) -> str:
     """Table 1, the vehicle summary and Table 2 of a solved case, as text."""
     case, v = result.case, result.vehicle
@@ -140,5 +155,6 @@ def solve_report(result: Result) -> str:
     return "\n".join(out) + "\n"
 
 
-__all__ = ["TEMPLATE_COLUMNS", "direction_name", "known_speed_sentence", "segments_sentence",
+__all__ = ["TEMPLATE_COLUMNS", "direction_name", "known_speed_note", "known_speed_sentence",
+           "segments_sentence",
            "solve_report", "table"]

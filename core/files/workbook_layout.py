@@ -92,6 +92,8 @@ _PARAMS: dict[str, _Param] = {
                                  options=("interpolated", "polyline")),
     "vehicle.length": _Param("Vehicle length", "number", "length", "for the drawings only"),
     "vehicle.width": _Param("Vehicle width", "number", "length", "for the drawings only"),
+    "vehicle.known_trip_speed": _Param("Known trip speed (reconstruction)", "number", "speed",
+                                       "optional; a check on Eq 1, not a model input"),
     "path_input": _Param("Templates give", "choice",
                          note="ds_y: Δs and y (Table 1); xy: x and y",
                          options=PATH_INPUTS),

@@ -4,7 +4,8 @@ The application's undo commands, scripts and tests all change cases through
 these, so an edit means the same everywhere. Values are SI and radians.
 Fields are named by their path in the case file: ``"vehicle.drag_factor"``,
 ``"occupant.gamma"``, ``"rest.x"``; template fields by ``ds``, ``x``, ``y``,
-``roll``, ``yaw``.
+``roll``, ``yaw`` and ``drag_factor`` (the interval's own μ; None or NaN: the
+case's).
 """
 
 from __future__ import annotations
@@ -20,7 +21,9 @@ from .case import Case, Occupant, Rest, Slide, Template, Vehicle, seat_from_offs
 from .uncertainty_block import convert_block
 from .vehicle import template_path
 
-TEMPLATE_FIELDS = ("ds", "x", "y", "roll", "yaw")
+TEMPLATE_FIELDS = ("ds", "x", "y", "roll", "yaw", "drag_factor")
+OPTIONAL_TEMPLATE_FIELDS = ("drag_factor",)
+"""Template fields that may be left blank (None): the interval's drag factor."""
 SECTIONS = ("vehicle", "occupant", "slide", "rest")
 
 
@@ -63,12 +66,14 @@ def _seat_offset(occupant: Occupant, name: str, value: float) -> Occupant:
     return dataclasses.replace(occupant, rho=rho, phi=phi, offsets=(lateral, height))
 
 
-def set_template_values(case: Case, values: Iterable[tuple[int, str, float]]) -> Case:
+def set_template_values(case: Case,
+                        values: Iterable[tuple[int, str, float | None]]) -> Case:
     """A copy with template fields set: ``(row, field, value)`` triples.
 
     Rows past the end are added (the new rows copy the last row's angles and
     position and have NaN where nothing was given), so that a pasted block
-    longer than the table extends it.
+    longer than the table extends it. A ``drag_factor`` of None or NaN is
+    cleared (the interval has the case's drag factor).
     """
     rows = list(case.templates)
     for row, name, value in values:
@@ -76,7 +81,12 @@ def set_template_values(case: Case, values: Iterable[tuple[int, str, float]]) ->
             raise KeyError(name)
         while row >= len(rows):
             rows.append(_blank_template(case.path_input))
-        rows[row] = dataclasses.replace(rows[row], **{name: float(value)})
+        if name in OPTIONAL_TEMPLATE_FIELDS:
+            given = None if value is None or math.isnan(value) else float(value)
+            rows[row] = dataclasses.replace(rows[row], drag_factor=given)
+            continue
+        rows[row] = dataclasses.replace(rows[row], **{name: float(math.nan if value is None
+                                                                 else value)})
     return dataclasses.replace(case, templates=tuple(rows))
 
 
@@ -125,7 +135,8 @@ def _between(case: Case, rows: Sequence[Template], row: int) -> Template:
 
     return Template(y=0.5 * (prev.y + nxt.y), roll=0.5 * (prev.roll + nxt.roll),
                     yaw=0.5 * (prev.yaw + nxt.yaw),
-                    ds=None if nxt.ds is None else 0.5 * nxt.ds, x=mid(prev.x, nxt.x))
+                    ds=None if nxt.ds is None else 0.5 * nxt.ds, x=mid(prev.x, nxt.x),
+                    drag_factor=nxt.drag_factor)  # both halves of the interval keep its μ
 
 
 def delete_templates(case: Case, rows: Iterable[int]) -> Case:
@@ -146,6 +157,8 @@ def delete_templates(case: Case, rows: Iterable[int]) -> Case:
         if tp.ds is not None:
             ds = 0.0 if not kept else tp.ds + carry
             tp = dataclasses.replace(tp, ds=ds)
+        if not kept:  # the new trip point: no interval arrives at it
+            tp = dataclasses.replace(tp, drag_factor=None)
         carry = 0.0
         kept.append(tp)
     return dataclasses.replace(case, templates=tuple(kept))

@@ -30,7 +30,7 @@ from otm.core.files.tables import (
     table1_sum_texts,
     template_columns,
 )
-from otm.core.files.text import direction_name
+from otm.core.files.text import direction_name, known_speed_sentence, segments_sentence
 from otm.core.model.result import Ejection, Minimum
 from otm.core.model.units import Quantity, UnitSystem, tidy, unit_system
 
@@ -497,6 +497,9 @@ def inputs_section(report: Report) -> list[Block]:
         ("yaw rate at trip", "ψ̇₀", held_text(veh["initial_yaw_rate"]), rate),
         ("length (for the drawings only)", "", held_text(veh["length"]), length),
         ("width (for the drawings only)", "", held_text(veh["width"]), length),
+        *([("known trip speed (a check, not an input)", "ṡ₀",
+            held_text(veh["known_trip_speed"]), s.label("speed"))]
+          if "known_trip_speed" in veh else []),
     ]), caption="Vehicle", zebra=False, keep=True)
     kappa = (f"applied, {res.vehicle.roll_rate_scale_eq10:.5f}" if case.vehicle.scale_roll_rate
              else "off (1)")
@@ -547,6 +550,13 @@ def inputs_section(report: Report) -> list[Block]:
                   "significant figures."),
         Row([(0.5, [vehicle, options, slide]), (0.5, [occupant, rest])]),
     ]
+    segments = segments_sentence(res)
+    if segments is not None:
+        own = ", ".join(f"{i}: {held_text(row['drag_factor'])}"
+                        for i, row in enumerate(data["templates"]) if "drag_factor" in row)
+        out.append(Paragraph(f"{segments} The templates' own drag factors, for the interval "
+                             f"arriving at each (template: μ), as entered: {own}; the other "
+                             "intervals have the vehicle's.", after=6.0))
     if template_inputs_exact(report):
         out.append(Paragraph("Table 1 below shows every template input (the columns "
                              f"{'Δs' if case.path_input != 'xy' else 'x'}, y, θ and ψ) "
@@ -566,7 +576,7 @@ def table1_section(report: Report) -> list[Block]:
     """Table 1 in the paper's layout with its Σ row, then the vehicle summary."""
     res, case, s = report.result, report.case, report.system
     v = res.vehicle
-    cols = template_columns(case.path_input)
+    cols = template_columns(case.path_input, segments_sentence(res) is not None)
     sigma = table1_sum_texts(cols, v, s)
     rows = [[c.text(row, s) for c in cols] for row in res.templates]
     table = Table([Col(_header(c, s)) for c in cols], rows, footer=[sigma],
@@ -575,8 +585,9 @@ def table1_section(report: Report) -> list[Block]:
     return [
         Anchor("table1"), heading("Vehicle templates (Table 1)"),
         table,
-        Paragraph(f"{vehicle_sentence(report)} {kappa_sentence(report)} "
-                  f"{path_sentence(report)}", SMALL),
+        Paragraph(" ".join(filter(None, (
+            vehicle_sentence(report), known_speed_sentence(res), kappa_sentence(report),
+            path_sentence(report)))), SMALL),
     ]
 
 
