@@ -108,7 +108,7 @@ def test_solve_prints_the_segments_and_the_known_speed(tmp_path, case, capsys):
     assert (f"Known trip speed 72.0 mph (reconstruction); the model's is {model:.1f} mph, "
             f"{abs(model - 72.0):.1f} mph") in out
     header = next(line for line in out.splitlines() if line.lstrip().startswith("#"))
-    assert " μ " in header
+    assert header.split()[-1] == "μ"
     assert main(["solve", str(path), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["vehicle"]["known_trip_speed_mps"] == pytest.approx(72.0 * MPH)
