@@ -23,7 +23,7 @@ from PySide6.QtGui import QBrush, QColor, QResizeEvent, QStandardItem, QStandard
 from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QLabel, QTableView, QWidget
 
 from otm.core import Result
-from otm.core.files.tables import SOLUTION_COLUMNS, format_number
+from otm.core.files.tables import SOLUTION_COLUMNS, SolutionRow, format_number, solution_rows
 from otm.core.model.result import Solution
 from otm.core.model.units import US, UnitSystem, unit_system
 
@@ -98,12 +98,12 @@ class SolutionsModel(QStandardItemModel):
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(0, 1 + len(SOLUTION_COLUMNS), parent)
-        self._solutions: tuple[Solution, ...] = ()
+        self._solutions: tuple[SolutionRow, ...] = ()
         self._system: UnitSystem = US
         self._stale = False
         self._texts: list[list[str]] = []
 
-    def set_contents(self, solutions: tuple[Solution, ...], system: UnitSystem,
+    def set_contents(self, solutions: tuple[SolutionRow, ...], system: UnitSystem,
                      stale: bool) -> None:
         """Show ``solutions`` in ``system``'s units, faded when ``stale``."""
         if (solutions, system, stale) == (self._solutions, self._system, self._stale):
@@ -156,7 +156,7 @@ class SolutionsModel(QStandardItemModel):
 
     def solution(self, row: int) -> Solution:
         """The solution shown in ``row``."""
-        return self._solutions[row]
+        return self._solutions[row].solution
 
     @property
     def stale(self) -> bool:
@@ -259,7 +259,7 @@ class SolutionsTable(QTableView):
         if shown == self._shown:
             return  # a quick solve's result, then the refresh that follows it
         self._shown = shown
-        self.solutions_model.set_contents(result.solutions if result else (), system, stale)
+        self.solutions_model.set_contents(solution_rows(result) if result else (), system, stale)
         if result is None:
             message = "The case has problems; nothing solved yet." if stale else "Not solved yet."
             text = ""

@@ -25,6 +25,7 @@ from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QPen, QResizeE
 from PySide6.QtWidgets import QGridLayout, QHBoxLayout, QLabel, QSplitter, QVBoxLayout, QWidget
 
 from otm.core import Result
+from otm.core.analysis.overrun import Overrun, overrun_of
 from otm.core.files.tables import SOLUTION_COLUMNS, columns
 from otm.core.model.result import Ejection
 from otm.core.model.units import UnitSystem
@@ -40,6 +41,7 @@ from .solutions_table import display_units
 FloatArray = NDArray[np.float64]
 
 BLUE = (31, 119, 180)
+PURPLE = (148, 52, 160)
 RED = (214, 39, 40)
 ORANGE = (230, 120, 0)
 GREEN = (30, 140, 30)
@@ -132,6 +134,8 @@ class TrajectoryPanel(QWidget):
         self.document = document
         self.selection = selection
         self.ejection: Ejection | None = None
+        self.overrun: Overrun | None = None
+        """The overrun of the ejection shown (otm.core.analysis.overrun), if any."""
         self._system: UnitSystem = display_units(document)
         self._label_unit = ""
         self._scene_span: tuple[Span | None, Span | None] = (None, None)
@@ -215,7 +219,11 @@ class TrajectoryPanel(QWidget):
                                  name="vehicle at ejection"),
             "rest": _curve(top, [], [], pen=_pen(GREY, 1.0, Qt.PenStyle.DashLine),
                              connect="finite", name="vehicle at rest"),
+            "overrun": _curve(top, [], [], pen=_pen(PURPLE, 2.0, Qt.PenStyle.DotLine),
+                                connect="finite", name="vehicle at overrun"),
         }
+        self.contact_item = _curve(top, [], [], pen=None, symbol="o", symbolSize=8,
+                                   symbolPen=_pen(PURPLE, 1.5), symbolBrush=None)
         self.flight_item = _curve(top, [], [], pen=_pen(RED, 2.0), name="flight", antialias=True)
         self.slide_item = _curve(top, [], [], pen=_pen(ORANGE, 2.0, Qt.PenStyle.DashLine),
                                    name="slide (μ*)")
@@ -300,6 +308,9 @@ class TrajectoryPanel(QWidget):
 
     def _on_selection_changed(self) -> None:
         self.ejection = self._chosen_ejection()
+        result = self.document.result
+        self.overrun = overrun_of(result, self.ejection) if (
+            result is not None and self.ejection is not None) else None
         self._draw_ejection()
         self._show_numbers()
         self._show_title()
@@ -341,6 +352,8 @@ class TrajectoryPanel(QWidget):
                              "roll angle")
             else:
                 text = "No solution: pick a time on the plots to see a hypothetical ejection"
+        if result is not None and self.overrun is not None:
+            text += f" · the vehicle overruns the occupant at t = {self.overrun.t:.3f} s"
         if self.document.stale:
             text += " — out of date: the case has problems"
         self.title.setText(text)
@@ -412,6 +425,14 @@ class TrajectoryPanel(QWidget):
                           self.computed_rest_item, self.side_flight_item,
                           self.side_slide_item, self.max_height_item, self.ground_item,
                           self.side_points_item)
+        overrun = self.overrun if e is not None else None
+        if overrun is None:
+            self.outline_items["overrun"].setData([], [])
+            self.contact_item.setData([], [])
+        else:
+            self.outline_items["overrun"].setData(
+                *self._outline(overrun.vehicle_x, overrun.vehicle_y, overrun.vehicle_yaw))
+            self.contact_item.setData([k * overrun.x], [k * overrun.y])
         if e is None:
             for item in ejection_items:
                 item.setData([], [])

@@ -9,7 +9,9 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.overrun import Overrun
 from ..model.result import Band, Candidate, Result
+from .tables import solution_rows
 
 
 def _num(value: float) -> float | None:
@@ -48,6 +50,14 @@ def _band(b: Band) -> dict[str, Any]:
             "end_roll_number": b.end_roll_number}
 
 
+def _overrun(o: Overrun | None) -> dict[str, Any]:
+    """A solution's overrun check (otm.core.analysis.overrun): null without one."""
+    return {"overrun_time_s": None if o is None else o.t,
+            "overrun_x_m": None if o is None else o.x,
+            "overrun_y_m": None if o is None else o.y,
+            "overrun_vehicle_speed_mps": None if o is None else o.vehicle_speed}
+
+
 def result_to_json(result: Result) -> dict[str, Any]:
     """The solved case as plain JSON data (null for a number that does not exist)."""
     v = result.vehicle
@@ -77,7 +87,8 @@ def result_to_json(result: Result) -> dict[str, Any]:
         "window_start_s": s.window_start, "window_end_s": s.window_end,
         "window_start_roll_number": s.window_start_roll_number,
         "window_end_roll_number": s.window_end_roll_number,
-    } for s in result.solutions]
+        **_overrun(row.overrun),
+    } for row in solution_rows(result) for s in (row.solution,)]
     return finite_json({
         "vehicle": {
             "trip_speed_mps": v.trip_speed, "roll_time_s": v.roll_time,

@@ -12,7 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..model.result import VehicleSummary
+from ..analysis.overrun import Overrun, overruns
+from ..model.result import Result, Solution, VehicleSummary
 from ..model.units import Quantity, UnitSystem
 
 
@@ -128,6 +129,8 @@ SOLUTION_COLUMNS: tuple[Column, ...] = (
     Column("t", "t", "ejection time from trip", "time", 4),
     Column("mu_slide", "μ*", "occupant–ground friction that best matches the POR", "none", 3),
     Column("miss", "miss", "distance from the actual POR to the computed POR", "length", 2),
+    Column("overrun_time", "overrun", "the first time from trip at which the vehicle's "
+           "outline covers the occupant on the ground (— if it never does)", "time", 3),
     Column("window_start_roll", "window", "solution window: the roll numbers from and "
            "to which an ejection brings the occupant within the tolerance of the POR", "roll", 3,
            magnitude=True, end_key="window_end_roll"),
@@ -137,6 +140,32 @@ TABLE2_KEYS = ("roll", "roll_angle", "vehicle_distance", "vehicle_speed", "launc
                "ejection_speed", "vertical_landing_speed", "max_height", "air_distance",
                "slide_distance", "total_distance")
 """Table 2 of the paper, in its order; the rest of SOLUTION_COLUMNS follows it."""
+
+
+@dataclass(frozen=True)
+class SolutionRow:
+    """A solution as Table 2 shows it: its numbers, and those of its overrun
+    check (:mod:`otm.core.analysis.overrun`; ``overrun`` None if the vehicle
+    never covers the occupant). Every attribute of the solution reads through."""
+
+    solution: Solution
+    overrun: Overrun | None
+
+    def __getattr__(self, name: str) -> object:
+        if name in ("solution", "overrun"):  # not yet set (a copy being made)
+            raise AttributeError(name)
+        return getattr(self.solution, name)
+
+    @property
+    def overrun_time(self) -> float:
+        """The first contact's time from trip [s]; NaN without one."""
+        return self.overrun.t if self.overrun is not None else math.nan
+
+
+def solution_rows(result: Result) -> tuple[SolutionRow, ...]:
+    """The result's solutions with their overrun checks, as Table 2's rows."""
+    return tuple(SolutionRow(s, o) for s, o in zip(result.solutions, overruns(result),
+                                                   strict=True))
 
 
 def columns(table: tuple[Column, ...], keys: tuple[str, ...]) -> tuple[Column, ...]:

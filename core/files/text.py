@@ -8,13 +8,15 @@ from collections.abc import Sequence
 
 from ..model.result import Result
 from ..model.segments import drag_factor_runs
-from ..model.units import unit_system
+from ..model.units import UnitSystem, unit_system
 from .tables import (
     SOLUTION_COLUMNS,
     TEMPLATE_COLUMNS,
     Column,
+    SolutionRow,
     columns,
     format_number,
+    solution_rows,
     table1_sum_texts,
     template_columns,
 )
@@ -95,6 +97,26 @@ def known_speed_note(result: Result) -> str:
             f"{system.label('road_speed')}, {sign}{shown})")
 
 
+def overrun_sentence(rows: Sequence[SolutionRow], system: UnitSystem) -> str:
+    """Which solutions' occupant the vehicle passes over, when, where and how fast."""
+    length, road = system.label("length"), system.label("road_speed")
+    hits = []
+    for i, row in enumerate(rows, 1):
+        o = row.overrun
+        if o is None:
+            continue
+        hits.append(f"solution {i} at t = {o.t:.3f} s ({o.after_landing:.3f} s after landing, "
+                    f"occupant {'sliding' if o.sliding else 'at rest'} at "
+                    f"({format_number(system.from_si(o.x, 'length'), 1)}, "
+                    f"{format_number(system.from_si(o.y, 'length'), 1)}) {length}, vehicle "
+                    f"at {format_number(system.from_si(o.vehicle_speed, 'road_speed'), 1)} "
+                    f"{road})")
+    if not hits:
+        return "Overrun: in no solution does the vehicle pass over the occupant on the ground."
+    return "Overrun (the vehicle's outline covers the occupant on the ground): " + \
+        "; ".join(hits) + "."
+
+
 def solve_report(result: Result) -> str:
     """Table 1, the vehicle summary and Table 2 of a solved case, as text."""
     case, v = result.case, result.vehicle
@@ -137,12 +159,14 @@ def solve_report(result: Result) -> str:
     if result.solutions:
         numbered = [("#", str(i + 1)) for i in range(n)]
         sol_cols = columns(SOLUTION_COLUMNS, tuple(c.key for c in SOLUTION_COLUMNS))
-        lines = table(sol_cols, result.solutions, case.units)
+        rows = solution_rows(result)
+        lines = table(sol_cols, rows, case.units)
         pad = max(len(x) for _, x in numbered)
         prefix = ["#".rjust(pad), "".rjust(pad), "-" * pad] + [x.rjust(pad) for _, x in numbered]
         out += [f"{p}  {line}" for p, line in zip(prefix, lines, strict=True)]
         out.append("Roll numbers and angles are magnitudes; "
                    f"the roll is {direction_name(v.roll_direction)}.")
+        out.append(overrun_sentence(rows, system))
     else:
         out.append("No ejection time brings the occupant within the tolerance "
                    "of the point of rest.")

@@ -29,7 +29,7 @@ from ..model.result import Result
 from ..model.solutions import solve
 from ..model.units import UNIT_NAMES, Quantity, unit_system
 from .case_json import write_atomic
-from .tables import SOLUTION_COLUMNS, Column, table1_sums, template_columns
+from .tables import SOLUTION_COLUMNS, Column, solution_rows, table1_sums, template_columns
 from .text import direction_name
 from .workbook_layout import (
     HEADER_ROW,
@@ -322,7 +322,7 @@ class _Writer:
         if result is None:
             self._unsolved(ws, first)
             return
-        for k, solution in enumerate(result.solutions):
+        for k, solution in enumerate(solution_rows(result)):
             self.number(ws, first + k, 1, k + 1, "0")
             cells = [(v, c.decimals) for c in cols for v in c.values(solution, system)]
             for j, (value, decimals) in enumerate(cells, 2):

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from otm.core.analysis.overrun import Overrun, overrun_of
 from otm.core.files.tables import (
     SOLUTION_COLUMNS,
     format_number,
@@ -48,7 +49,7 @@ def _outline(report: Report, x: float, y: float, yaw: float) -> tuple[FloatArray
             k * (y + s * local[:, 0] + c * local[:, 1]))
 
 
-def _scene_series(report: Report, e: Ejection) -> list[Series]:
+def _scene_series(report: Report, e: Ejection, overrun: Overrun | None = None) -> list[Series]:
     """Everything the top view draws, in display units."""
     res, case = report.result, report.case
     k = 1.0 / report.system.factor("length")
@@ -88,14 +89,33 @@ def _scene_series(report: Report, e: Ejection) -> list[Series]:
         Series(np.array([case.rest.x * k]), np.array([case.rest.y * k]), "actual POR",
                marker="plus", size=8.0, edge=Ink(1.1)),
     ]
+    if overrun is not None:
+        series += [
+            Series(*_outline(report, overrun.vehicle_x, overrun.vehicle_y, overrun.vehicle_yaw),
+                   f"vehicle at overrun (t = {format_number(overrun.t, 3)} s)",
+                   Ink(1.6, (1.2, 1.0))),
+            Series(np.array([overrun.x * k]), np.array([overrun.y * k]), "first contact",
+                   marker="circle", size=4.5, fill=0, edge=Ink(1.4)),
+        ]
     return series
 
 
-def top_view(report: Report, e: Ejection, label: str) -> Chart:
-    """The scene from above at one scale on both axes."""
+def overrun_text(report: Report, overrun: Overrun | None) -> str:
+    """The overrun check of one solution in words."""
+    if overrun is None:
+        return "none: the vehicle does not pass over the occupant on the ground"
+    state = "sliding" if overrun.sliding else "at rest"
+    return (f"at t = {format_number(overrun.t, 3)} s, {format_number(overrun.after_landing, 3)} "
+            f"s after landing, occupant {state} at {report.point(overrun.x, overrun.y)}, "
+            f"vehicle at {report.show(overrun.vehicle_speed, 'road_speed', 1, True)}")
+
+
+def top_view(report: Report, e: Ejection, label: str, overrun: Overrun | None = None) -> Chart:
+    """The scene from above at one scale on both axes (with the vehicle's outline at
+    the overrun, if there is one)."""
     length = report.unit("length")
     return Chart(f"Top view — {label}", f"x, along the road ({length})",
-                 f"y, to the left ({length})", _scene_series(report, e), equal=True,
+                 f"y, to the left ({length})", _scene_series(report, e, overrun), equal=True,
                  height=165.0, min_height=120.0, after=6.0)
 
 
@@ -148,14 +168,19 @@ def side_view(report: Report, e: Ejection) -> Chart:
                  aspect_note=True, after=4.0)
 
 
-def numbers_table(report: Report, e: Ejection) -> Table:
-    """All of Table 2's numbers for one ejection, and where things are."""
+def numbers_table(report: Report, e: Ejection, overrun: Overrun | None = None,
+                  solution: bool = False) -> Table:
+    """All of Table 2's numbers for one ejection, and where things are (for a
+    solution, its overrun check)."""
     s = report.system
     case = report.case
     items = []
     for c in SOLUTION_COLUMNS:
+        if c.key == "overrun_time" and not solution:
+            continue
         unit = c.unit(s)
-        value = c.text(e, s)
+        value = c.text(e, s) if c.key != "overrun_time" else \
+            format_number(overrun.t if overrun is not None else math.nan, c.decimals)
         items.append((f"{c.name} ({c.symbol})",
                       f"{value} {unit}" if unit and c.quantity != "roll" else value))
     k = 1.0 / s.factor("length")
@@ -172,6 +197,8 @@ def numbers_table(report: Report, e: Ejection) -> Table:
         ("computed point of rest at μ*", report.point(e.rest_x, e.rest_y)),
         ("actual point of rest", report.point(case.rest.x, case.rest.y)),
     ]
+    if solution:
+        items.append(("overrun (the vehicle over the occupant)", overrun_text(report, overrun)))
     half = (len(items) + 1) // 2
     left, right = items[:half], items[half:]
     right += [("", "")] * (len(left) - len(right))
@@ -181,13 +208,16 @@ def numbers_table(report: Report, e: Ejection) -> Table:
     return Table(cols, rows, caption="The numbers of this ejection", keep=True)
 
 
-def ejection_page(report: Report, e: Ejection, title: str, label: str) -> list[Block]:
-    """One ejection: top view, side view with the detail, its numbers."""
+def ejection_page(report: Report, e: Ejection, title: str, label: str,
+                  solution: bool = False) -> list[Block]:
+    """One ejection: top view, side view with the detail, its numbers; a
+    solution's with its overrun check (:mod:`otm.core.analysis.overrun`)."""
+    overrun = overrun_of(report.result, e) if solution else None
     return [
         heading(title, H2, before=0.0),
-        top_view(report, e, label),
+        top_view(report, e, label, overrun),
         Row([(0.62, [side_view(report, e)]), (0.38, [detail_view(report, e)])], after=2.0),
-        numbers_table(report, e),
+        numbers_table(report, e, overrun, solution),
     ]
 
 
@@ -201,7 +231,8 @@ def views_section(report: Report) -> list[Block]:
             out.append(Anchor("views"))
         rolls = format_number(abs(e.roll_number), 3)
         out += ejection_page(report, e, f"Solution {i}: ejection at {rolls} rolls "
-                             f"(t = {format_number(e.t, 4)} s)", f"solution {i}")
+                             f"(t = {format_number(e.t, 4)} s)", f"solution {i}",
+                             solution=True)
     if not res.solutions:
         out += [PageBreak(), Anchor("views")]
         near = near_misses(report, 1)

@@ -28,6 +28,7 @@ from otm.core.files.tables import (
     TEMPLATE_COLUMNS,
     Column,
     format_number,
+    solution_rows,
     table1_sum_texts,
     template_columns,
 )
@@ -718,7 +719,7 @@ def solutions_section(report: Report) -> list[Block]:
     if res.solutions:
         cols = [Col(("#",))] + [Col(_header(c, s)) for c in SOLUTION_COLUMNS]
         rows = [[str(i)] + [c.text(e, s) for c in SOLUTION_COLUMNS]
-                for i, e in enumerate(res.solutions, 1)]
+                for i, e in enumerate(solution_rows(res), 1)]
         out.append(Table(cols, rows, caption="Table 2: ejection solutions"))
         names = "; ".join(f"{c.symbol}: {c.name}" for c in SOLUTION_COLUMNS)
         out.append(Paragraph(f"Columns — {names}.", SMALL))

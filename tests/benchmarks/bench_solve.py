@@ -4,7 +4,8 @@
 
 Targets on a 2-core machine: solve of the paper case ≤ 10 ms median with the
 default sampling (≤ 1 ms between ejection times); one million (ejection
-time, μ) states ≤ 0.25 s.
+time, μ) states ≤ 0.25 s; the overrun check ≤ 1 ms per solution; a case
+with drag-factor segments solves in about the time of one without.
 """
 
 from __future__ import annotations
@@ -18,7 +19,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
+import dataclasses
+
 from otm.core import solve
+from otm.core.analysis.overrun import overrun_of
 from otm.core.files.casefile import read_example
 from otm.core.model.ejection import EjectionModel, rest_points
 
@@ -41,6 +45,26 @@ def main() -> None:
     samples = int(result.curves.t.size)
     print(f"solve(paper case): median {solve_s * 1e3:.2f} ms over 100 runs "
           f"({samples} sampled ejection times, {len(result.solutions)} solutions)")
+
+    overrun_s = median_time(lambda: [overrun_of(result, e) for e in result.solutions], 200)
+    per = overrun_s / max(len(result.solutions), 1)
+    print(f"overrun check: median {per * 1e3:.3f} ms per solution over 200 runs "
+          f"({len(result.solutions)} solutions)")
+    # The worst case of the check: an ejection at trip, landing at once, so that
+    # the whole roll (6.2 s, 3,100 samples) is checked.
+    first = result.ejection_at(float(result.windows[0][0]) + 1e-3)
+    if first is not None:
+        long = dataclasses.replace(first, air_time=0.0, land_x=1e4, land_y=1e4)
+        worst = median_time(lambda: overrun_of(result, long), 200)
+        print(f"overrun check over the whole roll (no contact): median {worst * 1e3:.3f} ms")
+    segmented = dataclasses.replace(case, templates=tuple(
+        dataclasses.replace(tp, drag_factor=0.7 if i >= 8 else None)
+        for i, tp in enumerate(case.templates)))
+    for _ in range(5):
+        solve(segmented)
+    seg_s = median_time(lambda: solve(segmented), 100)
+    print(f"solve(paper case, μ 0.7 from template 8): median {seg_s * 1e3:.2f} ms over 100 "
+          f"runs ({len(solve(segmented).solutions)} solutions)")
 
     model = EjectionModel(case)
     n = 1_000_000

@@ -1,0 +1,146 @@
+"""Overrun: does the vehicle pass over the occupant after the ejection?
+
+The paper suggests narrowing the solutions with the injuries: crush injuries
+may point to a solution where the ejectee lands ahead of the vehicle and the
+vehicle overruns them. For one solution (ejected at t_e, in the air for
+Δt_air, Eqs 34–35) the occupant is on the ground from landing,
+t_l = t_e + Δt_air, and the check runs from then to the vehicle's rest, t_f:
+
+Occupant (a point on the ground). From the landing point P_l along the unit
+horizontal landing direction û (Eq 38's slide direction), with the slide's
+initial speed u_0 = √(2g·E), E = Δs_slide·μ* (so that u_0²/(2μ*g) = Δs_slide
+at μ*), and constant deceleration μ* g:
+
+    P(t) = P_l + û·(u_0 τ − ½ μ* g τ²),   τ = t − t_l ≤ T = u_0/(μ* g),
+
+and P(t) = P_l + û·Δs_slide (the computed point of rest) after T. Without a
+slide (no μ*, or Δs_slide = 0) the occupant stays where they land.
+
+Vehicle footprint. The rectangle of the outline, length L along e_V1 and
+width W across it, centred on the CG's path position (x(t), y(t)) (Eqs 6–9)
+and turned by the yaw ψ(t):
+
+    a(t) = (P − C)·(cos ψ, sin ψ),   b(t) = (P − C)·(−sin ψ, cos ψ),
+    inside  ⇔  g(t) = max(|a| − L/2, |b| − W/2) ≤ 0.
+
+The occupant is overrun at the first t in [t_l, t_f] with g(t) ≤ 0. The
+check samples g every :data:`STEP` (2 ms: the vehicle moves at most a few
+centimetres in between at rollover speeds) and refines the first sample
+inside by bisection to :data:`TOLERANCE`; a contact shorter than a step at a
+corner of the outline can be missed. A solution whose occupant lands after the
+vehicle is at rest has no overrun (the vehicle no longer moves). SI units.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Final
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..model.result import Ejection, Result
+from ..model.units import G
+from ..model.vehicle import VehicleMotion
+
+FloatArray = NDArray[np.float64]
+
+STEP: Final = 0.002
+"""Largest step [s] between the times at which the footprint is checked."""
+
+TOLERANCE: Final = 1e-6
+"""How closely [s] the first contact time is refined."""
+
+
+@dataclass(frozen=True)
+class Overrun:
+    """Where and when the vehicle first covers the occupant on the ground.
+
+    t : time from trip [s]; x, y : the occupant's position then [m];
+    vehicle_x, vehicle_y, vehicle_yaw : the vehicle's CG [m] and yaw [rad]
+    then (for drawing its outline); vehicle_speed : its path speed [m/s];
+    after_landing : t − t_l [s]; sliding : whether the occupant was still
+    sliding (else at rest).
+    """
+
+    t: float
+    x: float
+    y: float
+    vehicle_x: float
+    vehicle_y: float
+    vehicle_yaw: float
+    vehicle_speed: float
+    after_landing: float
+    sliding: bool
+
+
+def occupant_on_ground(ejection: Ejection, t: FloatArray) -> tuple[FloatArray, FloatArray,
+                                                                   FloatArray]:
+    """The occupant's ground position (x, y) [m] at times ``t`` [s] from landing on,
+    and whether they are sliding then (module docstring)."""
+    t_land = ejection.t + ejection.air_time
+    tau = np.maximum(np.asarray(t, dtype=float) - t_land, 0.0)
+    mu = ejection.mu_slide
+    distance = ejection.slide_distance if np.isfinite(mu) and ejection.slide_distance > 0 \
+        else 0.0
+    if distance > 0.0:
+        decel = mu * G
+        u0 = np.sqrt(2.0 * decel * distance)  # = √(2g·E), E = Δs·μ* (Eq 38)
+        stop = u0 / decel
+        along = np.where(tau < stop, u0 * tau - 0.5 * decel * tau**2, distance)
+        sliding = tau < stop
+    else:
+        along = np.zeros_like(tau)
+        sliding = np.zeros(tau.shape, dtype=bool)
+    return (ejection.land_x + along * ejection.direction_x,
+            ejection.land_y + along * ejection.direction_y, sliding)
+
+
+def _gap(vehicle: VehicleMotion, length: float, width: float, ejection: Ejection,
+         t: FloatArray) -> FloatArray:
+    """g(t) of the module docstring [m]: ≤ 0 where the footprint covers the occupant."""
+    state = vehicle.state(t)
+    px, py, _ = occupant_on_ground(ejection, t)
+    dx, dy = px - state.x, py - state.y
+    c, s = np.cos(state.yaw), np.sin(state.yaw)
+    along = dx * c + dy * s
+    across = -dx * s + dy * c
+    return np.asarray(np.maximum(np.abs(along) - 0.5 * length, np.abs(across) - 0.5 * width))
+
+
+def overrun_of(result: Result, ejection: Ejection) -> Overrun | None:
+    """The first moment the vehicle covers the occupant ejected as ``ejection``,
+    or None if it never does between landing and the vehicle's rest."""
+    vehicle = result.model.vehicle
+    length, width = result.case.vehicle.length, result.case.vehicle.width
+    start, end = ejection.t + ejection.air_time, vehicle.roll_time
+    if not start < end:
+        return None
+    count = int(np.ceil((end - start) / STEP)) + 1
+    t = np.linspace(start, end, count)
+    inside = np.flatnonzero(_gap(vehicle, length, width, ejection, t) <= 0.0)
+    if inside.size == 0:
+        return None
+    k = int(inside[0])
+    if k == 0:
+        hit = start
+    else:
+        lo, hi = float(t[k - 1]), float(t[k])
+        while hi - lo > TOLERANCE:
+            mid = 0.5 * (lo + hi)
+            if _gap(vehicle, length, width, ejection, np.array([mid]))[0] <= 0.0:
+                hi = mid
+            else:
+                lo = mid
+        hit = hi
+    state = vehicle.state(np.array([hit]))
+    px, py, sliding = occupant_on_ground(ejection, np.array([hit]))
+    return Overrun(t=hit, x=float(px[0]), y=float(py[0]), vehicle_x=float(state.x[0]),
+                   vehicle_y=float(state.y[0]), vehicle_yaw=float(state.yaw[0]),
+                   vehicle_speed=float(state.speed[0]), after_landing=hit - start,
+                   sliding=bool(sliding[0]))
+
+
+def overruns(result: Result) -> tuple[Overrun | None, ...]:
+    """:func:`overrun_of` for each of the result's solutions, in their order."""
+    return tuple(overrun_of(result, s) for s in result.solutions)
