@@ -149,6 +149,13 @@ def check(result: Result) -> list[PlausibilityWarning]:
             "vehicle.drag_factor", f"{drag:.3g} is outside the usual {show.range(DRAG_FACTOR)} "
             "of a rolling vehicle (0.4–0.5 is typical)", "drag_factor",
             paths=("vehicle.drag_factor",)))
+    for i, tp in enumerate(case.templates):
+        own = tp.drag_factor
+        if own is not None and not DRAG_FACTOR.low <= own <= DRAG_FACTOR.high:
+            warnings.append(PlausibilityWarning(
+                f"template {i}, drag_factor", f"{own:.3g} is outside the usual "
+                f"{show.range(DRAG_FACTOR)} of a rolling vehicle (0.4–0.5 is typical on the "
+                "road, more on soft ground)", "drag_factor", row=i, field="drag_factor"))
     for name, mu in (("slide.mu_min", case.slide.mu_min), ("slide.mu_max", case.slide.mu_max)):
         if not SLIDE_MU.low <= mu <= SLIDE_MU.high:
             warnings.append(PlausibilityWarning(

@@ -110,3 +110,14 @@ def test_segments_count_in_the_roll_time_limit(case):
     assert validate(dataclasses.replace(long_case, templates=tuple(
         dataclasses.replace(tp, drag_factor=None) for tp in long_case.templates))) == []
     assert 3095 * FOOT < 2000
+
+
+def test_an_unusual_segment_mu_is_a_warning_at_its_cell(case):
+    from otm.core.analysis.plausibility import check
+
+    mus = [None] * len(case.templates)
+    mus[9], mus[10] = 0.15, 0.7
+    warnings = [w for w in check(solve(with_segments(case, mus))) if w.rule == "drag_factor"]
+    assert [(w.where, w.row, w.field) for w in warnings] == [
+        ("template 9, drag_factor", 9, "drag_factor")]
+    assert "0.15 is outside the usual 0.25–0.9" in warnings[0].message
