@@ -137,3 +137,27 @@ def test_an_overrun_shows_in_the_table_text_and_json(straight, monkeypatch):
     assert data["solutions"][0]["overrun_x_m"] is None
     assert "solution 2 at t = 1.234 s (0.500 s after landing, occupant at rest at " \
            "(65.6, 1.0) ft, vehicle at 20.1 mph)" in solve_report(result)
+
+
+def test_a_solution_that_lands_under_the_vehicle_is_an_overrun_end_to_end():
+    """The paper's vehicle with the point of rest moved to (218.7, −14.5) ft: the
+    solution at 2.45 rolls flies 26 ms and lands inside the vehicle's outline."""
+    case = read_example()[0]
+    case = dataclasses.replace(case, rest=dataclasses.replace(
+        case.rest, x=218.7 * 0.3048, y=-14.5 * 0.3048))
+    result = solve(case)
+    rows = solution_rows(result)
+    hit = [r for r in rows if r.overrun is not None]
+    assert len(hit) == 1
+    o, s = hit[0].overrun, hit[0].solution
+    assert abs(s.roll_number) == pytest.approx(2.447, abs=1e-3)
+    assert o.t == pytest.approx(s.t + s.air_time, abs=1e-9)  # at the landing itself
+    # The occupant is inside the outline then: |along| ≤ L/2, |across| ≤ W/2.
+    dx, dy = o.x - o.vehicle_x, o.y - o.vehicle_y
+    c, sn = math.cos(o.vehicle_yaw), math.sin(o.vehicle_yaw)
+    assert abs(dx * c + dy * sn) <= case.vehicle.length / 2
+    assert abs(-dx * sn + dy * c) <= case.vehicle.width / 2
+    data = result_to_json(result)
+    times = [x["overrun_time_s"] for x in data["solutions"]]
+    assert times.count(None) == len(times) - 1
+    assert o.t in times
