@@ -93,7 +93,8 @@ def input_spec(case: Case, key: str) -> InputSpec | None:
     quantity = key_quantity(key)
     if len(parts) == 3 and parts[0] == "templates" and parts[1].isdigit() \
             and quantity is not None:
-        return InputSpec(key, f"Template {parts[1]} {parts[2]}", quantity)
+        name = "drag factor μ" if parts[2] == "drag_factor" else parts[2]
+        return InputSpec(key, f"Template {parts[1]} {name}", quantity)
     return None
 
 
@@ -107,6 +108,8 @@ def nominal_value(case: Case, key: str, system: UnitSystem) -> float | None:
         parts = key.split(".")
         if parts[0] == "templates":
             raw = getattr(case.templates[int(parts[1])], parts[2])
+            if raw is None and parts[2] == "drag_factor":  # the interval has the case's
+                raw = case.vehicle.drag_factor
         else:
             raw = get_field(case, key)
     except (AttributeError, IndexError, KeyError, ValueError):

@@ -126,3 +126,18 @@ def test_the_status_line_shows_the_known_speed_beside_the_model(qtbot, tmp_path)
             case.vehicle, known_trip_speed=70 * MPH)), "Known trip speed")
     QApplication.processEvents()
     assert "Trip speed 68.0 mph (known 70.0 mph, -2.0) · " in window.status.text()
+
+
+def test_the_uncertainty_inputs_know_a_segments_mu(example_case):
+    from otm.core.model.units import US
+    from otm.gui.uncertainty_inputs import input_spec, nominal_value
+
+    spec = input_spec(example_case, "templates.3.drag_factor")
+    assert spec is not None
+    assert spec.label == "Template 3 drag factor μ"
+    # Without a μ of its own the interval's nominal is the case's drag factor.
+    assert nominal_value(example_case, "templates.3.drag_factor", US) == 0.5
+    temps = tuple(dataclasses.replace(tp, drag_factor=0.8 if i == 3 else None)
+                  for i, tp in enumerate(example_case.templates))
+    own = dataclasses.replace(example_case, templates=temps)
+    assert nominal_value(own, "templates.3.drag_factor", US) == 0.8
