@@ -133,9 +133,11 @@ def _rounded(value: Any) -> Any:
 def inputs_digest(case: Case) -> str:
     """SHA-256 (hex) of what a Monte Carlo run depends on: the case's inputs
     and its uncertainty block, in SI whatever the case's units, without its
-    uncertainty block's run. Equal for a case and the same case shown in other units."""
+    uncertainty block's run. Equal for a case and the same case shown in other units,
+    and whatever its known trip speed (a check on the model, not an input of it)."""
     block = convert_block(case.uncertainty, case.units, "si") if case.uncertainty else None
-    si = dataclasses.replace(case, units="si", uncertainty=block)
+    si = dataclasses.replace(case, units="si", uncertainty=block, vehicle=dataclasses.replace(
+        case.vehicle, known_trip_speed=None))
     data = _rounded(case_to_dict(si))
     text = json.dumps(data, sort_keys=True, ensure_ascii=False, separators=(",", ":"))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()

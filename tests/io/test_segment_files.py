@@ -158,3 +158,12 @@ def test_fit_drag_says_why_it_cannot(args, words, capsys):
     err = capsys.readouterr().err
     assert words in err
     assert "Traceback" not in err
+
+
+def test_the_known_trip_speed_does_not_date_a_kept_run_but_a_segment_does(example, case):
+    from otm.core.model.case_dict import inputs_digest
+
+    known = dataclasses.replace(example, vehicle=dataclasses.replace(
+        example.vehicle, known_trip_speed=60 * MPH))
+    assert inputs_digest(known) == inputs_digest(example)
+    assert inputs_digest(case) != inputs_digest(example)
