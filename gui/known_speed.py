@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QLineEdit, QWidget
 
 from otm.core.files.tables import format_number
@@ -30,6 +31,7 @@ class KnownSpeedEdit(QLineEdit):
         self.system = system
         self.mistake: str | None = None
         self.setPlaceholderText("not known")
+        self.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
 
     def set_system(self, system: UnitSystem) -> None:
         """Show speeds in ``system``'s road-speed unit."""
@@ -39,7 +41,8 @@ class KnownSpeedEdit(QLineEdit):
         """Show ``value`` [m/s] (blank for None) and forget a mistake."""
         self.mistake = None
         text = "" if value is None or not math.isfinite(value) else \
-            format_number(self.system.from_si(value, "road_speed"), 1)
+            f"{format_number(self.system.from_si(value, 'road_speed'), 1)} " \
+            f"{self.system.label('road_speed')}"
         if text != self.text():
             self.setText(text)
 

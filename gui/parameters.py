@@ -514,6 +514,9 @@ class ParametersPanel(QWidget):
     def _on_known_speed_edited(self) -> None:
         widget = self.fields["vehicle.known_trip_speed"]
         assert isinstance(widget, KnownSpeedEdit)
+        if not widget.isModified():  # focus left a text shown, not typed: it stays exact
+            return
+        widget.setModified(False)
         usable, value = widget.typed()
         if usable:
             with self._editing(widget):

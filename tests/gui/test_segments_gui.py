@@ -95,22 +95,33 @@ def test_the_known_trip_speed_field(qtbot, document):
     qtbot.addWidget(panel)
     field = panel.fields["vehicle.known_trip_speed"]
     assert field.text() == ""
-    field.setText("72")
-    field.editingFinished.emit()
+    type_text(field, "72")
     assert document.case.vehicle.known_trip_speed == pytest.approx(72 * MPH)
     assert document.undo_stack.undoText() == "Known trip speed"
-    field.setText("fast")
-    field.editingFinished.emit()
+    type_text(field, "fast")
     assert document.case.vehicle.known_trip_speed == pytest.approx(72 * MPH)
     assert "vehicle.known_trip_speed" in panel.invalid_fields()
     assert "'fast' is not a speed" in field.toolTip()
     assert field.text() == "fast"  # kept to be fixed
-    field.setText("")
-    field.editingFinished.emit()
+    type_text(field, "")
     assert document.case.vehicle.known_trip_speed is None
     assert "vehicle.known_trip_speed" not in panel.invalid_fields()
     document.undo_stack.undo()
-    assert field.text() == "72.0"
+    assert field.text() == "72.0 mph"
+    # Leaving the field without typing keeps the exact value (no rounding to 72.0).
+    exact = dataclasses.replace(document.case, vehicle=dataclasses.replace(
+        document.case.vehicle, known_trip_speed=72.04 * MPH))
+    document.edit(exact, "exact")
+    assert field.text() == "72.0 mph"
+    field.editingFinished.emit()
+    assert document.case.vehicle.known_trip_speed == 72.04 * MPH
+
+
+def type_text(field, text):
+    """Replace the field's text as typing does (it marks the text modified), then leave it."""
+    field.setText(text)
+    field.setModified(True)
+    field.editingFinished.emit()
 
 
 def test_the_status_line_shows_the_known_speed_beside_the_model(qtbot, tmp_path):
