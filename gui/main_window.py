@@ -1,6 +1,7 @@
 """The main window: menus, docks and the open document.
 
-Layout: the four linked plots in the centre; the template table, the case
+Layout: the four linked plots in the centre, the Scene view in a tab beside
+them; the template table, the case
 parameters and the uncertainty as tabbed docks on the left, the trajectory
 views under them; the solutions table under the plots, as tall as its rows.
 Dock and window geometry are remembered between sessions (QSettings).
@@ -29,6 +30,7 @@ from PySide6.QtWidgets import (
     QMainWindow,
     QMenu,
     QMessageBox,
+    QTabWidget,
     QTextBrowser,
     QVBoxLayout,
     QWidget,
@@ -41,6 +43,7 @@ from otm.core.files.casefile import read_document_for_editing, read_example
 from otm.core.files.tables import format_number
 from otm.core.files.text import known_speed_note
 from otm.core.model.edit import new_case
+from otm.core.model.scene import Scene
 from otm.core.model.units import Quantity, unit_system
 from otm.resources import resource
 
@@ -52,6 +55,8 @@ from .paper import PAPERS, paper_for_units
 from .parameters import ParametersPanel
 from .plausibility import WARNING_COLOR, warnings_of
 from .plots import PlotsPanel
+from .scene_dialogs import SceneMenu
+from .scene_view import ScenePanel
 from .selection import Selection
 from .solutions_table import SolutionsTable
 from .template_editor import TemplateEditor
@@ -93,7 +98,14 @@ class MainWindow(QMainWindow):
         self.solutions = SolutionsTable(self.document, self.selection)
         self.trajectory = TrajectoryPanel(self.document, self.selection)
         self.uncertainty = UncertaintyPanel(self.document, self.selection)
-        self.setCentralWidget(self.plots)
+        self.scene = ScenePanel(self.document)
+        self.centre = QTabWidget()
+        self.centre.setObjectName("centreTabs")
+        self.centre.setDocumentMode(True)
+        self.centre.addTab(self.plots, "Plots")
+        self.centre.addTab(self.scene, "Scene")
+        self.setCentralWidget(self.centre)
+        self._link_scene()
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks
                             | QMainWindow.DockOption.AllowTabbedDocks)
         self.templates_dock = self._dock("Templates", self.templates,
@@ -145,6 +157,21 @@ class MainWindow(QMainWindow):
                          | QDockWidget.DockWidgetFeature.DockWidgetClosable)
         self.addDockWidget(area, dock)
         return dock
+
+    def _link_scene(self) -> None:
+        """The template table and the Scene view select the same templates."""
+        view = self.templates.view
+        self.scene.template_clicked.connect(lambda row: view.select_rows([row]))
+        self.scene.wanted.connect(lambda: self.centre.setCurrentWidget(self.scene))
+
+        def selected(*_: object) -> None:
+            rows = view.selected_rows()
+            if not rows and view.currentIndex().isValid():
+                rows = [view.currentIndex().row()]
+            self.scene.show_rows([r for r in rows if r < self.templates.model.template_count])
+
+        view.selectionModel().selectionChanged.connect(selected)
+        view.selectionModel().currentChanged.connect(selected)
 
     def _restore_layout(self) -> None:
         settings = QSettings()
@@ -223,11 +250,12 @@ class MainWindow(QMainWindow):
             self.paper_actions.addAction(action)
             action.triggered.connect(lambda _=False, k=key: self.set_paper(k))
         self.quit_action = self._action("&Quit", self.close, QKeySequence.StandardKey.Quit)
+        self.scene_menu = SceneMenu(self.scene, self)
         self.recent_menu = QMenu("Open &Recent", self)
         self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
         for a in (self.new_action, self.open_action, self.recent_menu, self.example_action, None,
                   self.save_action, self.save_as_action, None, self.import_action,
-                  self.export_action, None, self.preview_action, self.print_action,
+                  self.export_action, self.scene_menu, None, self.preview_action, self.print_action,
                   self.pdf_action, self.paper_menu, None, self.quit_action):
             if a is None:
                 file.addSeparator()
@@ -356,11 +384,12 @@ class MainWindow(QMainWindow):
 
     def load(self, case: Case, path: Path | None,
              problems: list[Problem] | None = None,
-             kept_run: UncertaintyResult | None = None) -> None:
+             kept_run: UncertaintyResult | None = None, scene: Scene | None = None) -> None:
         """Show another case (a fresh undo history); ``problems``: a file's own;
-        ``kept_run``: the Monte Carlo run its file keeps."""
+        ``kept_run``: the Monte Carlo run its file keeps; ``scene``: its scene diagram."""
         self.selection.clear()
-        self.document.replace_case(case, path, problems, kept_run)
+        self.scene.tools.stop_calibration()
+        self.document.replace_case(case, path, problems, kept_run, scene)
         self._select_first_solution()
 
     def new_file(self) -> None:
@@ -405,7 +434,7 @@ class MainWindow(QMainWindow):
             self._error(f"“{path.name}” cannot be opened", exc)
             return False
         self.load(record.case, path if path.suffix.lower() == ".otm" else None, problems,
-                  record.kept_run)
+                  record.kept_run, record.scene)
         self.add_recent(path)
         if path.suffix.lower() == ".xlsx":
             notes = [*notes, *self._warning_notes()]
@@ -553,7 +582,8 @@ class MainWindow(QMainWindow):
         try:
             dialog = preview_dialog(self.document.case, self, paper=self.paper(),
                                     result=self.document.result,
-                                    kept_run=self.document.kept_run)
+                                    kept_run=self.document.kept_run,
+                                    scene=self.document.scene)
             height = max(600, self.height() - 40)
             dialog.resize(max(760, min(self.width() - 40, int(height * 0.9))), height)
             dialog.open()
@@ -572,7 +602,8 @@ class MainWindow(QMainWindow):
         dialog = QPrintDialog(printer, self)
         if dialog.exec() == QDialog.DialogCode.Accepted:
             print_report(Report(self.document.case, result=self.document.result,
-                                kept_run=self.document.kept_run), printer)
+                                kept_run=self.document.kept_run, scene=self.document.scene),
+                         printer)
 
     def export_pdf(self) -> None:
         if not self._can_report("export a report"):
@@ -590,7 +621,8 @@ class MainWindow(QMainWindow):
 
         try:
             write_pdf(self.document.case, path, paper=paper or self.paper(),
-                      result=self.document.result, kept_run=self.document.kept_run)
+                      result=self.document.result, kept_run=self.document.kept_run,
+                      scene=self.document.scene)
         except (OSError, ValueError) as exc:
             self._error(f"“{path.name}” could not be written", exc)
             return False
@@ -726,7 +758,7 @@ class MainWindow(QMainWindow):
             self.autosaver.discard()
             return False
         record, _ = loaded
-        self.load(record.case, recovery.source, kept_run=record.kept_run)
+        self.load(record.case, recovery.source, kept_run=record.kept_run, scene=record.scene)
         self.document.undo_stack.resetClean()  # recovered work is not saved yet
         self._update_title()
         return True

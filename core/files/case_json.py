@@ -40,7 +40,7 @@ from ..model.case import (
 )
 from ..model.case_dict import FORMAT, VERSION, case_to_dict
 from ..model.units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
-from . import saved_run
+from . import saved_run, scene_block
 from .document import CaseDocument
 
 MAX_FILE_BYTES = 20 * 1024 * 1024
@@ -50,7 +50,7 @@ _DEFAULT_TOLERANCE = 2.0 * FOOT  # [m]
 _DEFAULT_TOLERANCE_SI = 0.6  # [m]
 
 _TOP_FIELDS = {"format", "version", "title", "units", "vehicle", "path_input", "templates",
-               "occupant", "slide", "rest", "uncertainty", "uncertainty_results"}
+               "occupant", "slide", "rest", "uncertainty", "uncertainty_results", "scene"}
 _VEHICLE_FIELDS = {"drag_factor", "cg_height", "initial_roll_rate", "initial_yaw_rate",
                    "scale_roll_rate", "path_model", "length", "width", "known_trip_speed"}
 _OCCUPANT_FIELDS = {"chi", "rho", "phi", "lateral", "height", "chi_dot", "gamma", "portal"}
@@ -197,10 +197,11 @@ def case_from_dict(data: object, source: str | None = None) -> tuple[Case, list[
     return document.case, warnings
 
 
-def document_from_dict(data: object,
-                       source: str | None = None) -> tuple[CaseDocument, list[str]]:
-    """A case file's document (the case and its kept run) and the warnings about it,
-    from parsed JSON; raises CaseError with every problem of the case."""
+def document_from_dict(data: object, source: str | None = None,
+                       folder: Path | None = None) -> tuple[CaseDocument, list[str]]:
+    """A case file's document (the case, its kept run and its scene, whose files are
+    named relative to ``folder``) and the warnings about it, from parsed JSON;
+    raises CaseError with every problem of the case."""
     if not isinstance(data, dict):
         raise CaseError([Problem("file", f"must hold one JSON object, not {_kind(data)}")], source)
     early = _Reader(unit_system("us"))
@@ -278,7 +279,8 @@ def document_from_dict(data: object,
     case = Case(vehicle=vehicle, templates=tuple(templates), occupant=occupant, slide=slide,
                 rest=rest, title=title, units=str(units), path_input=path_input,
                 uncertainty=uncertainty)
-    document = CaseDocument(case, run)
+    scene = scene_block.read_field(data, folder, r.system, r.warnings)
+    document = CaseDocument(case, run, scene)
     # Every problem at once: the model's checks too, except where a value
     # only stands in for one already reported (a missing field is not also NaN).
     offsets = "lateral" in occ or "height" in occ
@@ -367,8 +369,10 @@ def parse_case(text: str, source: str | None = None) -> tuple[Case, list[str]]:
     return document.case, warnings
 
 
-def parse_document(text: str, source: str | None = None) -> tuple[CaseDocument, list[str]]:
-    """The document (case and kept run) and its warnings from the text of a ``.otm`` file."""
+def parse_document(text: str, source: str | None = None,
+                   folder: Path | None = None) -> tuple[CaseDocument, list[str]]:
+    """The document (case, kept run, scene) and its warnings from the text of a
+    ``.otm`` file in ``folder``."""
     try:
         # NaN and Infinity are read as floats so that the field holding them is named.
         data = json.loads(text, parse_constant=float)
@@ -380,7 +384,7 @@ def parse_document(text: str, source: str | None = None) -> tuple[CaseDocument, 
     except RecursionError:
         raise CaseError([Problem("file", "is nested too deeply to be a case file")],
                         source) from None
-    return document_from_dict(data, source)
+    return document_from_dict(data, source, folder)
 
 
 def _holds_nonfinite(value: object) -> bool:
@@ -440,9 +444,10 @@ def format_case(case: Case) -> str:
     return format_document(CaseDocument(case))
 
 
-def format_document(document: CaseDocument) -> str:
-    """The text of a ``.otm`` file: indented JSON, one template per line,
-    and the kept Monte Carlo run (if any) last, in :func:`saved_run.format_run`'s form."""
+def format_document(document: CaseDocument, folder: Path | None = None) -> str:
+    """The text of a ``.otm`` file (in ``folder``): indented JSON, one template per
+    line, the kept Monte Carlo run (if any) in :func:`saved_run.format_run`'s form
+    and the scene (if any) last."""
     case = document.case
     data = case_to_dict(case)
     rows = data.pop("templates")
@@ -455,6 +460,10 @@ def format_document(document: CaseDocument) -> str:
     if document.kept_run is not None:
         run = saved_run.format_run(saved_run.run_to_dict(document.kept_run))
         text = f'{text.removesuffix("}").rstrip()},\n  "{saved_run.FIELD}": {run}\n}}'
+    scene = scene_block.format_field(document.scene, folder, unit_system(case.units)) \
+        if case.units in UNIT_NAMES else ""
+    if scene:
+        text = f'{text.removesuffix("}").rstrip()},\n  {scene}\n}}'
     return text + "\n"
 
 

@@ -2,8 +2,10 @@
 
 A :class:`~otm.core.model.case.Case` is the model's input and nothing else.
 A case file (``.otm`` or an OTM workbook) may also keep the last Monte Carlo
-run of the case's uncertainty block; a :class:`CaseDocument` holds the two
-apart, so that solving, comparing and hashing a case never see the run.
+run of the case's uncertainty block, and a ``.otm`` file the scene diagram
+(underlay image, survey points: :mod:`otm.core.model.scene`); a
+:class:`CaseDocument` holds them apart from the case, so that solving,
+comparing and hashing a case never see them.
 :mod:`otm.core.files.casefile` reads and writes documents
 (:func:`~otm.core.files.casefile.read_document`,
 :func:`~otm.core.files.casefile.save_document`).
@@ -12,16 +14,17 @@ apart, so that solving, comparing and hashing a case never see the run.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..analysis.run_result import UncertaintyResult
 from ..model.case import Case
+from ..model.scene import Scene
 from .saved_run import is_current
 
 
 @dataclass(frozen=True)
 class CaseDocument:
-    """A case and the Monte Carlo run kept with it (None: no run kept).
+    """A case, the Monte Carlo run kept with it (None: no run kept) and its scene.
 
     The run belongs to the inputs it was made on: after an edit of the case
     it is still kept, and :attr:`run_is_current` says it is out of date.
@@ -31,6 +34,7 @@ class CaseDocument:
 
     case: Case
     kept_run: UncertaintyResult | None = None
+    scene: Scene = field(default_factory=Scene)
 
     @property
     def run_is_current(self) -> bool:
@@ -44,3 +48,7 @@ class CaseDocument:
     def with_run(self, run: UncertaintyResult | None) -> CaseDocument:
         """The same case keeping ``run`` instead."""
         return dataclasses.replace(self, kept_run=run)
+
+    def with_scene(self, scene: Scene) -> CaseDocument:
+        """The same case and run with ``scene`` as its scene diagram."""
+        return dataclasses.replace(self, scene=scene)
