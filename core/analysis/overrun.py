@@ -25,14 +25,19 @@ and turned by the yaw ψ(t):
 
 The occupant is overrun at the first t in [t_l, t_f] with g(t) ≤ 0. The
 check samples g every :data:`STEP` (2 ms: the vehicle moves at most a few
-centimetres in between at rollover speeds) and refines the first sample
-inside by bisection to :data:`TOLERANCE`; a contact shorter than a step at a
-corner of the outline can be missed. A solution whose occupant lands after the
+centimetres in between at rollover speeds); where the samples stay outside
+but a local minimum of g lies within what g can fall in a step (the
+vehicle's and the occupant's largest speeds and the yaw rate times the
+outline's reach), it looks between the neighbouring samples on finer grids,
+so that a contact shorter than a step (a corner of the outline sweeping over
+the occupant) is found too. The first contact is then refined by bisection
+to :data:`TOLERANCE`. A solution whose occupant lands after the
 vehicle is at rest has no overrun (the vehicle no longer moves). SI units.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Final
 
@@ -108,31 +113,76 @@ def _gap(vehicle: VehicleMotion, length: float, width: float, ejection: Ejection
     return np.asarray(np.maximum(np.abs(along) - 0.5 * length, np.abs(across) - 0.5 * width))
 
 
-def overrun_of(result: Result, ejection: Ejection) -> Overrun | None:
+def _reach(vehicle: VehicleMotion, ejection: Ejection, length: float, width: float,
+           step: float) -> float:
+    """How far [m] g can fall on either side of a sample, within ``step`` [s]:
+    g changes no faster than the CG and the occupant move (the trip speed and the
+    slide's initial speed bound them) plus the yaw turning the outline, |ψ̇| times
+    the occupant's distance from the CG; near the outline (g ≤ 1 m) that distance
+    is at most half the outline's diagonal plus 1 m. Where the bound exceeds 1 m
+    (a step of a second), every local minimum is searched."""
+    mu = ejection.mu_slide
+    slide = ejection.slide_distance if np.isfinite(mu) and ejection.slide_distance > 0 else 0.0
+    u0 = float(np.sqrt(2.0 * mu * G * slide)) if slide > 0 else 0.0
+    turn = float(np.max(np.abs(vehicle.yaw_rate)))
+    bound = step * (vehicle.trip_speed + u0 + turn * (0.5 * float(np.hypot(length, width)) + 1.0))
+    return bound if bound <= 1.0 else math.inf
+
+
+def _first_contact(vehicle: VehicleMotion, length: float, width: float, ejection: Ejection,
+                   t: FloatArray) -> tuple[float, float] | None:
+    """A bracket (lo, hi) [s] of the first contact: g(lo) > 0 ≥ g(hi), or (t_0, t_0)
+    when the occupant lands inside the outline; None without a contact.
+
+    Besides the samples inside, every local minimum of the sampled g that could
+    dip to 0 between its neighbours (within :func:`_reach`) is searched on a
+    finer grid, so that a contact shorter than a step is found too."""
+    g = _gap(vehicle, length, width, ejection, t)
+    inside = np.flatnonzero(g <= 0.0)
+    if inside.size and inside[0] == 0:
+        return float(t[0]), float(t[0])
+    last = int(inside[0]) if inside.size else t.size
+    reach = _reach(vehicle, ejection, length, width, float(t[1] - t[0])) if t.size > 1 else 0.0
+    k = np.arange(1, max(last, 1))
+    k = k[k < t.size - 1]
+    low = k[(g[k] <= g[k - 1]) & (g[k] <= g[k + 1]) & (g[k] <= reach)]
+    for j in low.tolist():
+        lo, hi = float(t[j - 1]), float(t[j + 1])
+        for _ in range(4):  # zoom on the lowest point: 64 times finer each round
+            fine = np.linspace(lo, hi, 129)
+            gf = _gap(vehicle, length, width, ejection, fine)
+            hits = np.flatnonzero(gf <= 0.0)
+            if hits.size:
+                return float(fine[hits[0] - 1]), float(fine[hits[0]])
+            m = int(np.argmin(gf))
+            lo, hi = float(fine[max(m - 1, 0)]), float(fine[min(m + 1, fine.size - 1)])
+    if inside.size:
+        return float(t[last - 1]), float(t[last])
+    return None
+
+
+def overrun_of(result: Result, ejection: Ejection, step: float = STEP) -> Overrun | None:
     """The first moment the vehicle covers the occupant ejected as ``ejection``,
-    or None if it never does between landing and the vehicle's rest."""
+    or None if it never does between landing and the vehicle's rest (sampled
+    every ``step`` [s] at most, with the refinements of the module docstring)."""
     vehicle = result.model.vehicle
     length, width = result.case.vehicle.length, result.case.vehicle.width
     start, end = ejection.t + ejection.air_time, vehicle.roll_time
     if not start < end:
         return None
-    count = int(np.ceil((end - start) / STEP)) + 1
-    t = np.linspace(start, end, count)
-    inside = np.flatnonzero(_gap(vehicle, length, width, ejection, t) <= 0.0)
-    if inside.size == 0:
+    count = int(np.ceil((end - start) / step)) + 1
+    t = np.linspace(start, end, max(count, 2))
+    bracket = _first_contact(vehicle, length, width, ejection, t)
+    if bracket is None:
         return None
-    k = int(inside[0])
-    if k == 0:
-        hit = start
-    else:
-        lo, hi = float(t[k - 1]), float(t[k])
-        while hi - lo > TOLERANCE:
-            mid = 0.5 * (lo + hi)
-            if _gap(vehicle, length, width, ejection, np.array([mid]))[0] <= 0.0:
-                hi = mid
-            else:
-                lo = mid
-        hit = hi
+    lo, hi = bracket
+    while hi - lo > TOLERANCE:
+        mid = 0.5 * (lo + hi)
+        if _gap(vehicle, length, width, ejection, np.array([mid]))[0] <= 0.0:
+            hi = mid
+        else:
+            lo = mid
+    hit = hi
     state = vehicle.state(np.array([hit]))
     px, py, sliding = occupant_on_ground(ejection, np.array([hit]))
     return Overrun(t=hit, x=float(px[0]), y=float(py[0]), vehicle_x=float(state.x[0]),

@@ -161,3 +161,16 @@ def test_a_solution_that_lands_under_the_vehicle_is_an_overrun_end_to_end():
     times = [x["overrun_time_s"] for x in data["solutions"]]
     assert times.count(None) == len(times) - 1
     assert o.t in times
+
+
+@pytest.mark.parametrize("step", [0.002, 0.05, 0.5, 1.3])
+def test_the_answer_does_not_depend_on_the_step(straight, step):
+    """At 1.3 s apart the samples step over an occupant the 4 m outline covers for
+    only ~0.3 s; the search between them still finds the same first contact."""
+    e = dropped(straight, 1.0, 0.2, land_x=24.0, land_y=0.95)
+    fine = overrun_of(straight, e)
+    coarse = overrun_of(straight, e, step=step)
+    assert fine is not None
+    assert coarse is not None
+    assert coarse.t == pytest.approx(fine.t, abs=2e-6)
+    assert overrun_of(straight, dropped(straight, 1.0, 0.2, 24.0, 1.05), step=step) is None
