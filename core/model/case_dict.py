@@ -74,9 +74,12 @@ def case_to_dict(case: Case) -> dict[str, Any]:
     templates = []
     for tp in case.templates:
         first = tp.x if lead == "x" else tp.ds
-        templates.append({lead: out(first if first is not None else math.nan, "length"),
-                          "y": out(tp.y, "length"), "roll": out(tp.roll, "roll"),
-                          "yaw": out(tp.yaw, "angle")})
+        row = {lead: out(first if first is not None else math.nan, "length"),
+               "y": out(tp.y, "length"), "roll": out(tp.roll, "roll"),
+               "yaw": out(tp.yaw, "angle")}
+        if tp.drag_factor is not None:  # written only when set: older files stay as they were
+            row["drag_factor"] = out(tp.drag_factor, "none")
+        templates.append(row)
     data: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
@@ -102,6 +105,8 @@ def case_to_dict(case: Case) -> dict[str, Any]:
         "rest": {"x": out(case.rest.x, "length"), "y": out(case.rest.y, "length"),
                  "tolerance": out(case.rest.tolerance, "length")},
     }
+    if v.known_trip_speed is not None:
+        data["vehicle"]["known_trip_speed"] = out(v.known_trip_speed, "speed")
     if case.uncertainty is not None:
         data["uncertainty"] = case.uncertainty
     return data
@@ -128,9 +133,11 @@ def _rounded(value: Any) -> Any:
 def inputs_digest(case: Case) -> str:
     """SHA-256 (hex) of what a Monte Carlo run depends on: the case's inputs
     and its uncertainty block, in SI whatever the case's units, without its
-    uncertainty block's run. Equal for a case and the same case shown in other units."""
+    uncertainty block's run. Equal for a case and the same case shown in other units,
+    and whatever its known trip speed (a check on the model, not an input of it)."""
     block = convert_block(case.uncertainty, case.units, "si") if case.uncertainty else None
-    si = dataclasses.replace(case, units="si", uncertainty=block)
+    si = dataclasses.replace(case, units="si", uncertainty=block, vehicle=dataclasses.replace(
+        case.vehicle, known_trip_speed=None))
     data = _rounded(case_to_dict(si))
     text = json.dumps(data, sort_keys=True, ensure_ascii=False, separators=(",", ":"))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
