@@ -41,6 +41,7 @@ from otm.core.analysis.plausibility import check
 from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.files.casefile import read_document_for_editing, read_example
 from otm.core.files.tables import format_number
+from otm.core.files.text import known_speed_note
 from otm.core.model.edit import new_case
 from otm.core.model.scene import Scene
 from otm.core.model.units import Quantity, unit_system
@@ -105,11 +106,12 @@ class MainWindow(QMainWindow):
         self.centre.addTab(self.plots, "Plots")
         self.centre.addTab(self.scene, "Scene")
         self.occupants = OccupantBar(self.document)
+        self.centre.setCornerWidget(self.occupants, Qt.Corner.TopRightCorner)
         centre = QWidget()
         column = QVBoxLayout(centre)
         column.setContentsMargins(0, 0, 0, 0)
         column.setSpacing(0)
-        column.addWidget(self.occupants)
+        column.addWidget(self.occupants.summary)
         column.addWidget(self.centre, 1)
         self.setCentralWidget(centre)
         self._link_scene()
@@ -204,7 +206,7 @@ class MainWindow(QMainWindow):
         window), the template table tall enough for its rows and Σ, the
         trajectory under it; Table 2 as tall as its rows; the plots the rest."""
         self.resize(width, height)
-        left = min(max(575, int(width * 0.33)), 760)
+        left = min(max(575, int(width * 0.33), self.templates.content_width()), 760)
         self.resizeDocks([self.templates_dock], [left], Qt.Orientation.Horizontal)
         column = height - self.menuBar().sizeHint().height() - self.statusBar().sizeHint().height()
         templates = min(self.templates.content_height() + 48,  # dock title and tabs
@@ -381,7 +383,8 @@ class MainWindow(QMainWindow):
             return format_number(units.from_si(value, quantity), decimals)
 
         self.status.setText(
-            f"Trip speed {show(v.trip_speed, 'road_speed')} {units.label('road_speed')} · "
+            f"Trip speed {show(v.trip_speed, 'road_speed')} {units.label('road_speed')}"
+            f"{known_speed_note(result)} · "
             f"roll time {v.roll_time:.2f} s over {show(v.roll_distance, 'length')} {length} · "
             f"κ = {v.roll_rate_scale:.4f} · the model's path ends at "
             f"({show(v.path_end_x, 'length')}, {show(v.path_end_y, 'length')}) {length}, "

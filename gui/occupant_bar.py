@@ -1,6 +1,6 @@
-"""The occupant bar above the plots: which of a case's occupants the window
-shows, their names, occupants added and removed, and a line per occupant
-with their solutions.
+"""The occupant bar beside the Plots and Scene tabs: which of a case's
+occupants the window shows, their names, occupants added and removed; and,
+above the plots for a case of several, a line with every occupant's solutions.
 
 The plots, Table 2, the trajectory views, the Case tab and the uncertainty
 panel show the selected occupant (:attr:`otm.gui.document.Document.case`);
@@ -10,17 +10,13 @@ each one undoable step of the whole case.
 
 from __future__ import annotations
 
-from html import escape
-
-from PySide6.QtCore import QSignalBlocker, Qt, QTimer
+from PySide6.QtCore import QSignalBlocker, QTimer
 from PySide6.QtWidgets import (
     QComboBox,
     QHBoxLayout,
     QLabel,
     QLineEdit,
     QPushButton,
-    QSizePolicy,
-    QVBoxLayout,
     QWidget,
 )
 
@@ -34,9 +30,9 @@ from otm.core.model.occupants import (
     remove_occupant,
     rename_occupant,
 )
-from otm.core.model.units import unit_system
 
 from .document import Document
+from .labels import ElidedLabel
 
 SUMMARY_DELAY_MS = 150
 """How long after an edit the other occupants are solved for the summary [ms]:
@@ -44,7 +40,9 @@ typing in a cell solves the shown occupant at once, the others once it pauses.""
 
 
 class OccupantBar(QWidget):
-    """Occupant selector, name field, Add and Remove, and the summary line."""
+    """Occupant selector, name field, Add and Remove; :attr:`summary` is the line
+    of every occupant's solutions, laid out by the window (shown for a case of
+    several occupants only)."""
 
     def __init__(self, document: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -59,28 +57,24 @@ class OccupantBar(QWidget):
         self.name_edit.setObjectName("occupantName")
         self.name_edit.setPlaceholderText("name, such as 3L")
         self.name_edit.setToolTip("The occupant's name; press Enter to rename")
-        self.name_edit.setMaximumWidth(140)
+        self.name_edit.setMaximumWidth(110)
         self.add_button = QPushButton("Add")
         self.add_button.setToolTip("Add an occupant: a copy of the one shown, to edit")
         self.remove_button = QPushButton("Remove")
         self.remove_button.setToolTip("Remove the occupant shown (Undo brings them back)")
-        self.summary = QLabel()
+        self.summary = ElidedLabel()
         self.summary.setObjectName("occupantSummary")
-        self.summary.setWordWrap(True)
-        self.summary.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        self.summary.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+        self.summary.setContentsMargins(6, 1, 6, 1)
+        self.summary.setVisible(False)
 
-        row = QHBoxLayout()
-        row.setContentsMargins(0, 0, 0, 0)
+        row = QHBoxLayout(self)
+        row.setContentsMargins(4, 0, 4, 0)
+        row.setSpacing(4)
         row.addWidget(QLabel("Occupant"))
         row.addWidget(self.combo)
         row.addWidget(self.name_edit)
         row.addWidget(self.add_button)
         row.addWidget(self.remove_button)
-        row.addWidget(self.summary, 1)
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(6, 2, 6, 2)
-        layout.addLayout(row)
 
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
@@ -160,29 +154,28 @@ class OccupantBar(QWidget):
         """One line per occupant: its solutions' roll numbers and times, or its problem."""
         whole = self.document.whole_case
         key = (whole, self.document.occupant)
-        if self._summarised is not None and self._summarised[0] is whole and \
-                self._summarised[1] == key[1] and self.summary.text():
+        if self._summarised == key and (self.summary.full_text() or not whole.others):
             return
         self._summarised = key
+        self.summary.setVisible(bool(whole.others))
         if not whole.others:
-            self.summary.setText("")
-            self.summary.setToolTip("")
+            self.summary.set_full_text("")
             return
-        parts = []
+        short, full = [], []
         for i, got in enumerate(self.results()):
-            name = escape(occupant_label(whole, i))
+            name = occupant_label(whole, i)
             if isinstance(got, str):
-                parts.append(f"<b>{name}</b>: <span style='color:#b00020'>"
-                             f"{escape(got)}</span>")
+                short.append(f"{name} has a problem")
+                full.append(f"{name}: {got}")
             elif not got.solutions:
-                parts.append(f"<b>{name}</b>: no solution")
+                short.append(f"{name} none")
+                full.append(f"{name}: no solution")
             else:
                 rolls = ", ".join(f"{abs(s.roll_number):.2f}" for s in got.solutions)
                 times = ", ".join(f"{s.t:.3f}" for s in got.solutions)
                 count = len(got.solutions)
-                parts.append(f"<b>{name}</b>: {count} solution{'s' if count != 1 else ''} "
-                             f"at {rolls} rolls ({times} s)")
-        self.summary.setText(" · ".join(parts))
-        system = unit_system(whole.units)
-        self.summary.setToolTip("Every occupant's ejection solutions (roll numbers and "
-                                f"times); lengths in {system.label('length')}")
+                short.append(f"{name} {rolls}")
+                full.append(f"{name}: {count} solution{'s' if count != 1 else ''} "
+                            f"at {rolls} rolls ({times} s)")
+        self.summary.set_full_text("Solutions (roll #): " + " · ".join(short))
+        self.summary.setToolTip("Every occupant's solutions:\n" + "\n".join(full))

@@ -9,7 +9,9 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.overrun import Overrun
 from ..model.result import Band, Candidate, Result
+from .tables import solution_rows
 
 
 def _num(value: float) -> float | None:
@@ -48,15 +50,28 @@ def _band(b: Band) -> dict[str, Any]:
             "end_roll_number": b.end_roll_number}
 
 
+def _overrun(o: Overrun | None) -> dict[str, Any]:
+    """A solution's overrun check (otm.core.analysis.overrun): null without one."""
+    return {"overrun_time_s": None if o is None else o.t,
+            "overrun_x_m": None if o is None else o.x,
+            "overrun_y_m": None if o is None else o.y,
+            "overrun_vehicle_speed_mps": None if o is None else o.vehicle_speed}
+
+
 def result_to_json(result: Result) -> dict[str, Any]:
     """The solved case as plain JSON data (null for a number that does not exist)."""
     v = result.vehicle
+    segmented = any(tp.drag_factor is not None for tp in result.case.templates)
     templates = [{
         "t_s": r.t, "dt_s": r.dt, "ds_m": r.ds, "x_m": r.x, "y_m": r.y, "speed_mps": r.speed,
         "path_angle_deg": float(np.degrees(r.path_angle)), "roll_deg": float(np.degrees(r.roll)),
         "roll_rate_dps": float(np.degrees(r.roll_rate)), "yaw_deg": float(np.degrees(r.yaw)),
         "yaw_rate_dps": float(np.degrees(r.yaw_rate)), "path_x_m": r.path_x, "path_y_m": r.path_y,
+        **({"drag_factor": _num(r.drag_factor)} if segmented else {}),
     } for r in result.templates]
+    known = result.case.vehicle.known_trip_speed
+    check = {} if known is None else {"known_trip_speed_mps": known,
+                                      "trip_speed_difference_mps": v.trip_speed - known}
     solutions = [{
         "eject_time_s": s.t, "roll_number": s.roll_number,
         "roll_angle_deg": float(np.degrees(s.roll)), "vehicle_distance_m": s.vehicle_distance,
@@ -72,12 +87,13 @@ def result_to_json(result: Result) -> dict[str, Any]:
         "window_start_s": s.window_start, "window_end_s": s.window_end,
         "window_start_roll_number": s.window_start_roll_number,
         "window_end_roll_number": s.window_end_roll_number,
-    } for s in result.solutions]
+        **_overrun(row.overrun),
+    } for row in solution_rows(result) for s in (row.solution,)]
     return finite_json({
         "vehicle": {
             "trip_speed_mps": v.trip_speed, "roll_time_s": v.roll_time,
             "roll_distance_m": v.roll_distance, "roll_rate_scale": v.roll_rate_scale,
-            "path_end_x_m": v.path_end_x, "path_end_y_m": v.path_end_y,
+            "path_end_x_m": v.path_end_x, "path_end_y_m": v.path_end_y, **check,
         },
         "templates": templates,
         "solutions": solutions,

@@ -12,7 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..model.result import VehicleSummary
+from ..analysis.overrun import Overrun, overruns
+from ..model.result import Result, Solution, VehicleSummary
 from ..model.units import Quantity, UnitSystem
 
 
@@ -103,6 +104,8 @@ TEMPLATE_COLUMNS: tuple[Column, ...] = (
     Column("yaw_rate", "dψ/dt", "yaw rate ψ̇ (backward difference)", "rate", 1),
     Column("path_x", "x model", "the model's CG position along e_F1 at t", "length", 1),
     Column("path_y", "y model", "the model's CG position along e_F2 at t", "length", 1),
+    Column("drag_factor", "μ", "drag factor of the interval arriving at the template "
+           "(blank: the case's drag factor)", "none", 2, editable=True),
 )
 
 TABLE1_KEYS = ("point", "dt", "ds", "y", "speed", "path_angle", "roll", "roll_rate", "yaw",
@@ -126,6 +129,8 @@ SOLUTION_COLUMNS: tuple[Column, ...] = (
     Column("t", "t", "ejection time from trip", "time", 4),
     Column("mu_slide", "μ*", "occupant–ground friction that best matches the POR", "none", 3),
     Column("miss", "miss", "distance from the actual POR to the computed POR", "length", 2),
+    Column("overrun_time", "overrun", "the first time from trip at which the vehicle's "
+           "outline covers the occupant on the ground (— if it never does)", "time", 3),
     Column("window_start_roll", "window", "solution window: the roll numbers from and "
            "to which an ejection brings the occupant within the tolerance of the POR", "roll", 3,
            magnitude=True, end_key="window_end_roll"),
@@ -137,17 +142,47 @@ TABLE2_KEYS = ("roll", "roll_angle", "vehicle_distance", "vehicle_speed", "launc
 """Table 2 of the paper, in its order; the rest of SOLUTION_COLUMNS follows it."""
 
 
+@dataclass(frozen=True)
+class SolutionRow:
+    """A solution as Table 2 shows it: its numbers, and those of its overrun
+    check (:mod:`otm.core.analysis.overrun`; ``overrun`` None if the vehicle
+    never covers the occupant). Every attribute of the solution reads through."""
+
+    solution: Solution
+    overrun: Overrun | None
+
+    def __getattr__(self, name: str) -> object:
+        if name in ("solution", "overrun"):  # not yet set (a copy being made)
+            raise AttributeError(name)
+        return getattr(self.solution, name)
+
+    @property
+    def overrun_time(self) -> float:
+        """The first contact's time from trip [s]; NaN without one."""
+        return self.overrun.t if self.overrun is not None else math.nan
+
+
+def solution_rows(result: Result) -> tuple[SolutionRow, ...]:
+    """The result's solutions with their overrun checks, as Table 2's rows."""
+    return tuple(SolutionRow(s, o) for s, o in zip(result.solutions, overruns(result),
+                                                   strict=True))
+
+
 def columns(table: tuple[Column, ...], keys: tuple[str, ...]) -> tuple[Column, ...]:
     """The columns of ``table`` named in ``keys``, in that order."""
     by_key = {c.key: c for c in table}
     return tuple(by_key[k] for k in keys)
 
 
-def template_columns(path_input: str) -> tuple[Column, ...]:
-    """Table 1's columns for a case that gives Δs and y, or x and y."""
-    keys = TABLE1_KEYS if path_input != "xy" else (
+def template_columns(path_input: str, segments: bool = False) -> tuple[Column, ...]:
+    """Table 1's columns for a case that gives Δs and y, or x and y; with
+    ``segments`` the drag factor μ of each interval last (after the inputs
+    Δs, y, θ, ψ, so that a block of them pasted from a sheet lands as before)."""
+    keys: tuple[str, ...] = TABLE1_KEYS if path_input != "xy" else (
         "point", "dt", "x", "y", "ds", "speed", "path_angle", "roll", "roll_rate", "yaw",
         "yaw_rate")
+    if segments:
+        keys = (*keys, "drag_factor")
     return columns(TEMPLATE_COLUMNS, keys)
 
 

@@ -30,7 +30,7 @@ from ..model.result import Result
 from ..model.solutions import solve
 from ..model.units import UNIT_NAMES, Quantity, unit_system
 from .case_json import write_atomic
-from .tables import SOLUTION_COLUMNS, Column, table1_sums, template_columns
+from .tables import SOLUTION_COLUMNS, Column, solution_rows, table1_sums, template_columns
 from .text import direction_name
 from .workbook_layout import (
     HEADER_ROW,
@@ -244,9 +244,10 @@ class _Writer:
 
     def _templates_sheet(self, ws: Any) -> None:
         case, result, system = self.case, self.result, self.system
-        cols = template_columns(case.path_input)
-        inputs = {"x", "y", "roll", "yaw"} if case.path_input == "xy" else \
-            {"ds", "y", "roll", "yaw"}
+        segments = any(tp.drag_factor is not None for tp in case.templates)
+        cols = template_columns(case.path_input, segments)
+        inputs = {"x", "y", "roll", "yaw", "drag_factor"} if case.path_input == "xy" else \
+            {"ds", "y", "roll", "yaw", "drag_factor"}
         length = system.label("length")
         self.title_block(ws, f"Table 1: vehicle templates, lengths in {length}, angles in "
                          "degrees, roll in roll numbers; shaded columns are the inputs")
@@ -341,7 +342,7 @@ class _Writer:
         if result is None:
             self._unsolved(ws, first)
             return
-        for k, solution in enumerate(result.solutions):
+        for k, solution in enumerate(solution_rows(result)):
             self.number(ws, first + k, 1, k + 1, "0")
             cells = [(v, c.decimals) for c in cols for v in c.values(solution, system)]
             for j, (value, decimals) in enumerate(cells, 2):

@@ -53,9 +53,11 @@ def test_the_example_opens_with_its_two_occupants(window, qtbot):
     bar = window.occupants
     assert [bar.combo.itemText(i) for i in range(bar.combo.count())] == ["3L", "2L"]
     assert bar.name_edit.text() == "3L"
-    qtbot.waitUntil(lambda: "2L" in bar.summary.text())
-    assert "<b>3L</b>: 2 solutions at 1.95, 3.65 rolls" in bar.summary.text()
-    assert "<b>2L</b>: 2 solutions at 1.00, 2.60 rolls" in bar.summary.text()
+    qtbot.waitUntil(lambda: "2L" in bar.summary.full_text())
+    assert bar.summary.full_text() == "Solutions (roll #): 3L 1.95, 3.65 · 2L 1.00, 2.60"
+    assert "3L: 2 solutions at 1.95, 3.65 rolls (1.668, 3.919 s)" in bar.summary.toolTip()
+    assert "2L: 2 solutions at 1.00, 2.60 rolls" in bar.summary.toolTip()
+    assert bar.summary.isVisible()
     assert not window.isWindowModified()
 
 
@@ -109,7 +111,7 @@ def test_add_rename_remove_with_clicks(window, qtbot):
     qtbot.keyClick(bar.name_edit, Qt.Key.Key_Return)
     assert bar.combo.itemText(2) == "1R"
     assert window.document.whole_case.others[1].name == "1R"
-    qtbot.waitUntil(lambda: "<b>1R</b>" in bar.summary.text())
+    qtbot.waitUntil(lambda: "1R " in bar.summary.full_text())
     solved(qtbot, window.document, lambda: qtbot.mouseClick(bar.remove_button,
                                                             Qt.MouseButton.LeftButton))
     assert bar.combo.count() == 2
@@ -126,7 +128,9 @@ def test_a_problem_in_another_occupant_is_in_the_summary(window, qtbot):
     window.document.edit(replace(case, occupant=replace(case.occupant, gamma=-1.0)), "γ")
     assert "occupant.gamma" in " ".join(p.where for p in window.document.problems)
     choose(qtbot, window, 0)
-    qtbot.waitUntil(lambda: "must be greater than 0" in window.occupants.summary.text())
+    summary = window.occupants.summary
+    qtbot.waitUntil(lambda: "2L has a problem" in summary.full_text())
+    assert "must be greater than 0" in summary.toolTip()
     assert window.document.problems == []
     assert gamma is window.parameters.fields["occupant.gamma"]
 
@@ -156,7 +160,8 @@ def test_the_paper_case_has_one_occupant_and_no_summary(qtbot, tmp_path):
     assert w.occupants.combo.count() == 1
     assert w.occupants.combo.itemText(0) == "occupant 1"
     assert not w.occupants.remove_button.isEnabled()
-    assert w.occupants.summary.text() == ""
+    assert w.occupants.summary.full_text() == ""
+    assert not w.occupants.summary.isVisible()
 
 
 def test_the_report_and_workbook_hold_both_occupants(window, qtbot, tmp_path):
