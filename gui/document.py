@@ -34,7 +34,12 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 from otm.core import Case, CaseDocument, Problem, Result, validate
 from otm.core.analysis.uncertainty import UncertaintyResult
 from otm.core.model.edit import get_field, set_field
-from otm.core.model.occupants import for_occupant, occupant_count, with_occupant
+from otm.core.model.occupants import (
+    for_occupant,
+    occupant_count,
+    occupant_label,
+    with_occupant,
+)
 from otm.core.model.scene import Scene
 
 from .solver import Solver
@@ -258,8 +263,10 @@ class Document(QObject):
             drafts = {k: v for k, v in self._drafts.items() if k[0] < len(after.templates)}
         if after == self._case and dict(drafts) == self._drafts:
             return
-        whole = after if not self._whole.others else with_occupant(self._whole, self._index,
-                                                                    after)
+        whole = after
+        if self._whole.others:  # the step names the occupant it changes
+            whole = with_occupant(self._whole, self._index, after)
+            text = f"{text} ({occupant_label(self._whole, self._index)})"
         self.undo_stack.push(CaseChange(self, self.record, self.record.with_case(whole), text,
                                         merge_key, self._drafts, drafts))
 

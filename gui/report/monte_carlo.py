@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from otm.core.model.occupants import occupant_label
 from otm.core.model.units import Quantity
 
 from .charts import Chart, Mark, Series
@@ -36,16 +37,19 @@ def uncertainty_section(report: Report) -> list[Block]:
         return []
     from otm.core import CaseError
     from otm.core.analysis.uncertainty import baseline_candidates, run_uncertainty
-    from otm.core.files.saved_run import is_current
+    from otm.core.files.saved_run import run_occupant
 
     head: list[Block] = [PageBreak(), Anchor("uncertainty"),
                          heading("How sure: Monte Carlo over the uncertain inputs",
                                  before=0.0)]
     kept = report.kept_run
-    if kept is not None and is_current(kept, case):
+    index = run_occupant(kept, case)
+    if kept is not None and index is not None:
         mc = kept
         origin = (f"{mc.draws:,} variants of the case were drawn (seed {mc.seed}, the run "
                   "kept with the case; the same seed gives these numbers again)")
+        if case.others:
+            origin += f", for the ejection of occupant {occupant_label(case, index)}"
     else:
         try:
             mc = run_uncertainty(case, MC_DRAWS, MC_SEED)
@@ -54,6 +58,8 @@ def uncertainty_section(report: Report) -> list[Block]:
                                      + "; ".join(str(p) for p in exc.problems))]
         origin = (f"{MC_DRAWS:,} variants of the case were drawn (seed {MC_SEED}, so the "
                   "same case always gives these numbers)")
+        if case.others:
+            origin += f", for the ejection of occupant {occupant_label(case, 0)}"
         if kept is not None:
             origin += (f"; the run kept with the case ({kept.draws:,} draws, seed "
                        f"{kept.seed}) was made on other inputs and is not shown")

@@ -90,6 +90,7 @@ def test_an_edit_of_occupant_2_leaves_occupant_1_and_undo_takes_it_back(window, 
     assert whole.occupant == whole_before.occupant
     assert whole.rest == whole_before.rest
     assert window.isWindowModified()
+    assert window.document.undo_stack.undoText() == "Portal (2L)"
     choose(qtbot, window, 0)
     assert window.parameters.fields["occupant.portal"].currentData() == "leading"
     # Undo of occupant 2's edit shows occupant 2 again, as it was.
@@ -171,3 +172,18 @@ def test_the_report_and_workbook_hold_both_occupants(window, qtbot, tmp_path):
     assert window.export_path(book)
     assert "Solutions 2 2L" in openpyxl.load_workbook(book).sheetnames
     assert read_case(book)[0] == window.document.whole_case
+
+
+def test_an_uncertainty_key_of_occupant_2_stays_with_occupant_2(window, qtbot):
+    choose(qtbot, window, 1)
+    case = window.document.case
+    block = {**case.uncertainty, "slide.mu_max": {"dist": "uniform", "min": 0.8, "max": 1.0},
+             "vehicle.width": {"dist": "normal", "sd": 0.1}}
+    window.document.edit(replace(case, uncertainty=block), "Uncertainty")
+    whole = window.document.whole_case
+    assert "slide.mu_max" in whole.others[0].uncertainty
+    assert "slide.mu_max" not in whole.uncertainty
+    assert "vehicle.width" in whole.uncertainty  # shared with every occupant
+    choose(qtbot, window, 0)
+    assert "vehicle.width" in window.uncertainty.editor.block()
+    assert "slide.mu_max" not in window.uncertainty.editor.block()

@@ -46,6 +46,11 @@ def test_each_solution_of_the_second_occupant_has_its_views(two_text: str) -> No
     assert "Occupant 3L's point of rest" in two_text  # the first occupant's inputs named
 
 
+def test_the_monte_carlo_names_the_occupant_it_draws(two_text: str) -> None:
+    flowing = " ".join(two_text.split())
+    assert "for the ejection of occupant 3L" in flowing
+
+
 def test_a_one_occupant_report_names_no_occupant(tmp_path: Path) -> None:
     out = tmp_path / "paper.pdf"
     assert main(["report", "--example", "-o", str(out)]) == 0
