@@ -32,8 +32,9 @@ from PySide6.QtWidgets import (
 
 from otm.core import Case, Result
 from otm.core.analysis.uncertainty import Cluster, UncertaintyResult, baseline_candidates
-from otm.core.files.saved_run import is_current
+from otm.core.files.saved_run import is_current, run_occupant
 from otm.core.files.tables import SOLUTION_COLUMNS, Column, format_number
+from otm.core.model.occupants import occupant_label
 from otm.core.model.units import UnitSystem
 
 from .document import Document
@@ -98,6 +99,10 @@ OUT_OF_DATE_STYLE = ("QLabel { background: #FFF3CD; color: #7A4B00; border: 1px 
                      " padding: 1px 6px; font-weight: bold; }")
 
 
+OUT_OF_DATE_TEXT = "out of date (the case changed) — Run again for the case as it is now"
+"""The mark over a kept run made on other inputs than the case has now."""
+
+
 class FittedTable(QTableWidget):
     """A read-only table whose columns are as wide as their contents, and share
     what room is left over (no text is ever cut short; a narrow table scrolls)."""
@@ -153,8 +158,7 @@ class ResultsView(QWidget):
         self.summary_label = QLabel()
         self.summary_label.setWordWrap(True)
         self.summary_label.setTextFormat(Qt.TextFormat.PlainText)
-        self.out_of_date_mark = QLabel("out of date (the case changed) — Run again for the "
-                                       "case as it is now")
+        self.out_of_date_mark = QLabel(OUT_OF_DATE_TEXT)
         self.out_of_date_mark.setWordWrap(True)
         self.out_of_date_mark.setStyleSheet(OUT_OF_DATE_STYLE)
         self.out_of_date_mark.setToolTip("The case was edited after this run; run again to "
@@ -244,8 +248,16 @@ class ResultsView(QWidget):
         return not self._currency[2]
 
     def update_out_of_date(self) -> None:
-        """Show the out-of-date mark when the kept run is out of date."""
-        self.out_of_date_mark.setVisible(self.out_of_date)
+        """Show the out-of-date mark when the kept run is out of date (or is
+        another occupant's, in a case of several)."""
+        stale = self.out_of_date
+        whole = self.document.whole_case
+        other = run_occupant(self.document.kept_run, whole) if stale and whole.others else None
+        self.out_of_date_mark.setText(
+            OUT_OF_DATE_TEXT if other is None else
+            f"this run is of occupant {occupant_label(whole, other)}: choose them above the "
+            "plots to see it, or Run for this occupant")
+        self.out_of_date_mark.setVisible(stale)
 
     # Showing a run -------------------------------------------------------------------
     def show_run(self, result: UncertaintyResult | None) -> None:

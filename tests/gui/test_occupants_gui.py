@@ -187,3 +187,22 @@ def test_an_uncertainty_key_of_occupant_2_stays_with_occupant_2(window, qtbot):
     choose(qtbot, window, 0)
     assert "vehicle.width" in window.uncertainty.editor.block()
     assert "slide.mu_max" not in window.uncertainty.editor.block()
+
+
+def test_a_kept_run_is_current_for_the_occupant_it_was_made_on(window, qtbot, tmp_path):
+    from otm.core.analysis.uncertainty import run_uncertainty
+
+    choose(qtbot, window, 1)
+    run = run_uncertainty(window.document.case, 30, seed=2)
+    window.document.keep_run(run)
+    panel = window.uncertainty
+    assert not panel.out_of_date
+    choose(qtbot, window, 0)
+    assert panel.out_of_date
+    assert panel.out_of_date_mark.text().startswith("this run is of occupant 2L")
+    path = tmp_path / "kept.otm"
+    assert window._write(path)
+    solved(qtbot, window.document, lambda: window.open_path(path))
+    assert window.document.kept_run is not None
+    choose(qtbot, window, 1)
+    assert not panel.out_of_date
