@@ -11,6 +11,7 @@ T1F) and the point of rest (POR) of the case, in one undoable step.
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 
 from PySide6.QtGui import QAction, QImageReader
@@ -43,6 +44,8 @@ IMAGE_FILTER = "Images (*.png *.jpg *.jpeg *.tif *.tiff);;All files (*)"
 POINTS_FILTER = ("Point files and drawings (*.csv *.txt *.pnt *.xyz *.dxf);;"
                  "DXF drawings (*.dxf);;All files (*)")
 UNIT_CHOICES = (("choose…", None), ("feet (ft)", "ft"), ("metres (m)", "m"))
+PREVIEW_ROWS = 8
+"""How many of a file's first points the import dialog shows."""
 ROLL_CHOICES = (("the case's template of the same number", None),
                 ("template n at n/4 rolls, left side leading", "left"),
                 ("template n at n/4 rolls, right side leading", "right"))
@@ -57,6 +60,10 @@ class PointsDialog(QDialog):
         self.path = path
         self.setWindowTitle(f"Import points — {path.name}")
         self.dxf = path.suffix.lower() == ".dxf"
+        self.drawing_unit: str | None = None
+        """The unit a DXF drawing's $INSUNITS names (None: unset, or not a DXF)."""
+        self._drawing_read = False
+        self._drawing_failed = False
         self.order = QComboBox()
         for order in ORDERS:
             self.order.addItem(order, order)
@@ -83,8 +90,8 @@ class PointsDialog(QDialog):
         layout = QVBoxLayout(self)
         layout.addLayout(form)
         layout.addWidget(QLabel("The first rows as the columns read them:" if not self.dxf else
-                                "A DXF drawing: its POINT, INSERT and TEXT entities are read; "
-                                "the unit is its $INSUNITS unless chosen here."))
+                                "The drawing's first points (POINT, INSERT and TEXT), in "
+                                "drawing units; a unit chosen here wins over its $INSUNITS:"))
         layout.addWidget(self.table, 1)
         layout.addWidget(self.make_templates)
         rolls = QFormLayout()
@@ -109,8 +116,7 @@ class PointsDialog(QDialog):
         order = self.order.currentData()
         self.table.clear()
         if self.dxf:
-            self.table.setRowCount(0)
-            self.table.setColumnCount(0)
+            self._fill_drawing_preview()
             self._check()
             return
         try:
@@ -129,11 +135,45 @@ class PointsDialog(QDialog):
         self.table.resizeColumnsToContents()
         self._check()
 
+    def _fill_drawing_preview(self) -> None:
+        """The drawing's first points and its own unit, read once."""
+        if self._drawing_read:
+            return
+        self._drawing_read = True
+        # ezdxf is imported on the first drawing opened, not at the program's start.
+        from otm.core.files.dxf_points import drawing_preview
+
+        try:
+            self.drawing_unit, found = drawing_preview(self.path)
+            points = found.points[:PREVIEW_ROWS]
+        except (OSError, CaseError) as exc:
+            self._drawing_failed = True
+            self.note.setText(str(exc))
+            points = ()
+        headers = ("entity", "D (description)", "E (x)", "N (y)", "heading (deg)")
+        self.table.setColumnCount(len(headers))
+        self.table.setHorizontalHeaderLabels(headers)
+        self.table.setRowCount(len(points))
+        for r, point in enumerate(points):
+            heading = "" if point.heading is None else f"{math.degrees(point.heading):.1f}"
+            texts = (point.where, point.description, f"{point.east:.3f}",
+                     f"{point.north:.3f}", heading)
+            for c, text in enumerate(texts):
+                self.table.setItem(r, c, QTableWidgetItem(text))
+        self.table.resizeColumnsToContents()
+        if self.drawing_unit is not None:
+            self.units.setItemText(0, f"the drawing's: {self.drawing_unit} ($INSUNITS)")
+
     def _check(self) -> None:
-        ok = self.dxf or self.units.currentData() is not None
+        unit_known = self.units.currentData() is not None or (
+            self.dxf and self.drawing_unit is not None)
+        ok = unit_known and not self._drawing_failed
         self.buttons.button(QDialogButtonBox.StandardButton.Ok).setEnabled(ok)
-        if not ok:
-            self.note.setText("Choose the file's unit: a point file does not say it.")
+        if self._drawing_failed:
+            return  # the note says why the drawing cannot be read
+        if not unit_known:
+            self.note.setText("Choose the drawing's unit: its $INSUNITS is not set." if self.dxf
+                              else "Choose the file's unit: a point file does not say it.")
         elif not self.note.text().startswith("otm") and "unit" in self.note.text():
             self.note.setText("")
 

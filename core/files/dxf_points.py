@@ -67,6 +67,22 @@ def drawing_scale(doc: Drawing, units: str | None, source: str) -> tuple[float, 
 def read_dxf_points(path: str | os.PathLike[str], units: str | None) -> PointFile:
     """The named points of a DXF file (see the module's docstring)."""
     source = str(path)
+    doc = _read_drawing(path, source)
+    scale, note = drawing_scale(doc, units, source)
+    return points_of(doc, scale, [note] if note else [])
+
+
+def drawing_preview(path: str | os.PathLike[str]) -> tuple[str | None, PointFile]:
+    """What an import dialog shows of a DXF file before its unit is chosen: the
+    unit its ``$INSUNITS`` names (None when unset or one OTM does not read) and its
+    points with lengths in drawing units (not converted). CaseError or OSError as
+    :func:`read_dxf_points` gives them."""
+    doc = _read_drawing(path, str(path))
+    own = INSUNITS.get(int(doc.header.get("$INSUNITS", 0) or 0))
+    return (own[0] if own else None), points_of(doc, 1.0, [])
+
+
+def _read_drawing(path: str | os.PathLike[str], source: str) -> Drawing:
     with open(path, "rb"):
         pass  # a missing or unreadable file is the system's OSError, as given
     try:
@@ -78,8 +94,7 @@ def read_dxf_points(path: str | os.PathLike[str], units: str | None) -> PointFil
     except ezdxf.DXFError as exc:
         raise CaseError([Problem("file", f"is not a DXF drawing OTM can read ({exc})")],
                         source) from None
-    scale, note = drawing_scale(doc, units, source)
-    return points_of(doc, scale, [note] if note else [])
+    return doc
 
 
 def _attribute(insert: Any) -> str:

@@ -289,6 +289,50 @@ def test_points_dialog_asks_the_unit_and_previews(qtbot, tmp_path):
     assert dialog.chosen() == ("PENZD", "m")
 
 
+@pytest.mark.parametrize("insunits", [0, 6])
+def test_points_dialog_previews_a_drawing_and_asks_its_unit_only_when_unset(qtbot, tmp_path,
+                                                                           insunits):
+    from PySide6.QtWidgets import QDialogButtonBox
+
+    from otm.gui.scene_dialogs import PointsDialog
+    from tests.io.test_scene_points import write_dxf
+
+    path = tmp_path / "scene.dxf"
+    write_dxf(path, insunits, 1.0)
+    dialog = PointsDialog(path)
+    qtbot.addWidget(dialog)
+    ok = dialog.buttons.button(QDialogButtonBox.StandardButton.Ok)
+    rows = {dialog.table.item(r, 1).text(): r for r in range(dialog.table.rowCount())}
+    assert {"T0", "T1", "T2", "POR"} <= set(rows)
+    assert dialog.table.item(rows["T1"], 2).text() == "100.000"
+    assert dialog.table.item(rows["T1"], 4).text() == "100.0"  # the INSERT's rotation
+    assert not dialog.order.isEnabled()
+    if insunits == 0:
+        assert not ok.isEnabled()
+        assert "$INSUNITS is not set" in dialog.note.text()
+        dialog.units.setCurrentIndex(dialog.units.findData("ft"))
+        assert ok.isEnabled()
+        assert dialog.chosen() == (None, "ft")
+    else:
+        assert ok.isEnabled()  # the drawing says its unit
+        assert "the drawing's: m" in dialog.units.itemText(0)
+        assert dialog.chosen() == (None, None)
+
+
+def test_points_dialog_names_a_damaged_drawing_and_refuses_it(qtbot, tmp_path):
+    from PySide6.QtWidgets import QDialogButtonBox
+
+    from otm.gui.scene_dialogs import PointsDialog
+
+    path = tmp_path / "broken.dxf"
+    path.write_text("0\nSECTION\n2\nHEADER\nthis is not a drawing\n")
+    dialog = PointsDialog(path)
+    qtbot.addWidget(dialog)
+    dialog.units.setCurrentIndex(dialog.units.findData("m"))
+    assert not dialog.buttons.button(QDialogButtonBox.StandardButton.Ok).isEnabled()
+    assert "DXF" in dialog.note.text()
+
+
 def test_the_scene_follows_the_case_units(qtbot, window):
     from otm.core.model.edit import set_field
 
