@@ -43,7 +43,6 @@ from .uncertainty_inputs import (
     COLUMNS,
     DIST_COLUMN,
     GROUP_INPUTS,
-    INPUT_BY_KEY,
     INPUT_COLUMN,
     INPUTS,
     NOMINAL_COLUMN,
@@ -58,6 +57,7 @@ from .uncertainty_inputs import (
     is_example_scene,
     new_entry,
     nominal_value,
+    offered_inputs,
     rounded,
 )
 
@@ -187,7 +187,7 @@ class DistributionEditor(QWidget):
     def add_row(self) -> None:
         """Add the first offered input not yet in the block (normal, a default sd)."""
         block = self.block()
-        free = [s.key for s in INPUTS if s.key not in block]
+        free = [s.key for s in offered_inputs(self.document.case) if s.key not in block]
         if not free:
             return
         key = free[0]
@@ -257,7 +257,8 @@ class DistributionEditor(QWidget):
         only when what it shows changed)."""
         self._problems = block_problems(case)
         system = self.system
-        key = (repr(case.uncertainty), system.name, repr(self._problems),
+        segments = tuple(i for i, t in enumerate(case.templates) if t.drag_factor is not None)
+        key = (repr(case.uncertainty), system.name, repr(self._problems), segments,
                tuple(nominal_value(case, k, system) for k in (case.uncertainty or {})))
         if key != self._shown_key:
             self._shown_key = key
@@ -291,12 +292,13 @@ class DistributionEditor(QWidget):
         inputs = TableComboBox()
         inputs.setToolTip(tip or key)
         model = inputs.model()
-        for s in INPUTS:
+        offered = offered_inputs(case)
+        for s in offered:
             inputs.addItem(s.label, s.key)
             inputs.setItemData(inputs.count() - 1, s.key, Qt.ItemDataRole.ToolTipRole)
             if s.key in self._keys and s.key != key and isinstance(model, QStandardItemModel):
                 model.item(inputs.count() - 1).setEnabled(False)  # already a row
-        if key not in INPUT_BY_KEY:
+        if all(s.key != key for s in offered):
             inputs.addItem(spec.label if spec is not None else key, key)
         inputs.setCurrentIndex(inputs.findData(key))
         inputs.currentIndexChanged.connect(
@@ -415,7 +417,7 @@ class DistributionEditor(QWidget):
         case = self.document.case
         block = case.uncertainty or {}
         self.remove_button.setEnabled(0 <= self.table.currentRow() < len(self._keys))
-        self.add_button.setEnabled(any(s.key not in block for s in INPUTS))
+        self.add_button.setEnabled(any(s.key not in block for s in offered_inputs(case)))
         example = is_example_scene(case)
         self.example_button.setVisible(example)
         self.example_button.setEnabled(example and block != EXAMPLE_UNCERTAINTY)

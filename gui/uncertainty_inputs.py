@@ -98,6 +98,14 @@ def input_spec(case: Case, key: str) -> InputSpec | None:
     return None
 
 
+def offered_inputs(case: Case) -> tuple[InputSpec, ...]:
+    """What the input column offers for ``case``: :data:`INPUTS`, then the drag
+    factor of each template interval that has one of its own (a segment's μ)."""
+    segments = [input_spec(case, f"templates.{i}.drag_factor")
+                for i, t in enumerate(case.templates) if t.drag_factor is not None]
+    return (*INPUTS, *(s for s in segments if s is not None))
+
+
 def nominal_value(case: Case, key: str, system: UnitSystem) -> float | None:
     """The case's own value of input ``key`` in ``system``'s units (None for a
     group key or a key without one)."""

@@ -126,3 +126,21 @@ def test_the_results_view_shows_a_given_result(qtbot, document, selection, mc_re
     assert view.out_of_date_mark.isHidden()  # until it is told
     view.update_out_of_date()
     assert not view.out_of_date_mark.isHidden()
+
+
+def test_the_editor_offers_the_drag_factor_of_each_segment(qtbot, document):
+    """A template with its own μ can be made uncertain from the input column."""
+    editor = DistributionEditor(document)
+    qtbot.addWidget(editor)
+    document.case_changed.connect(editor.show_case)
+    key = "templates.8.drag_factor"
+    combo = editor.table.cellWidget(0, 0)
+    assert combo.findData(key) < 0  # no template has its own μ yet
+    document.edit(edit.set_template_values(document.case, [(8, "drag_factor", 0.7)]), "μ")
+    combo = editor.table.cellWidget(0, 0)
+    index = combo.findData(key)
+    assert index >= 0
+    assert combo.itemText(index) == "Template 8 drag factor μ"
+    combo.setCurrentIndex(index)  # row 0's input becomes the segment's μ
+    assert key in document.case.uncertainty
+    assert editor.table.item(0, COLUMNS.index("Case value")).text() == "0.7"
