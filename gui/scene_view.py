@@ -19,7 +19,7 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QKeyEvent, QPen, QPixmap, QResizeEvent, QTransform
+from PySide6.QtGui import QKeyEvent, QPen, QPixmap, QResizeEvent, QShowEvent, QTransform
 from PySide6.QtWidgets import (
     QButtonGroup,
     QCheckBox,
@@ -115,8 +115,9 @@ class ScenePanel(QWidget):
         layout.addWidget(self.prompt)
         layout.addWidget(self.plot, 1)
 
-        document.case_changed.connect(self.redraw)
-        document.result_changed.connect(self.redraw)
+        self._redraw_pending = False
+        document.case_changed.connect(self._on_document_changed)
+        document.result_changed.connect(self._on_document_changed)
         document.scene_changed.connect(self._on_scene_changed)
         self._on_scene_changed(document.scene)
         self.tools.set_tool("select")
@@ -334,8 +335,22 @@ class ScenePanel(QWidget):
                                                        case.templates, strict=True)]
         return self.tools.dragged(poses)
 
+    def _on_document_changed(self, *_: object) -> None:
+        """An edit or a new result: drawn now if the view can be seen, else when it
+        is shown (a Scene tab behind the plots costs an edit nothing)."""
+        if self.isVisibleTo(self.window()):
+            self.redraw()
+        else:
+            self._redraw_pending = True
+
+    def showEvent(self, event: QShowEvent) -> None:  # noqa: N802 (Qt's name)
+        if self._redraw_pending:
+            self.redraw()
+        super().showEvent(event)
+
     def redraw(self, *_: object) -> None:
         """Draw the case and its result again (after an edit, a solve, a drag step)."""
+        self._redraw_pending = False
         system = display_units(self.document)
         if system != self.system:
             self.system = system

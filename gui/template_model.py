@@ -257,6 +257,18 @@ class TemplateTableModel(QAbstractTableModel):
             return self._data(index, role)
         return None
 
+    def column_text_lengths(self) -> list[int]:
+        """The most characters any cell of each column shows (its header included)."""
+        if self._grid is None:
+            self._grid = self._build_grid()
+        lengths = [len(str(self.headerData(c, Qt.Orientation.Horizontal)))
+                   for c in range(self.columnCount())]
+        for row in self._grid[int(Qt.ItemDataRole.DisplayRole)]:
+            for c, text in enumerate(row):
+                if text is not None and len(str(text)) > lengths[c]:
+                    lengths[c] = len(str(text))
+        return lengths
+
     def _build_grid(self) -> dict[int, list[list[Any]]]:
         """Text, alignment, colours and font of every cell, in one pass.
 

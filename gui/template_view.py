@@ -73,6 +73,7 @@ class TemplateTableView(QTableView):
         self._tab_origin: int | None = None
         self._tabbing = False
         self._content_widths: list[int] = []
+        self._fitted_lengths: list[int] = []  # characters per column at the last fit
         self._kept_current: tuple[int, int] | None = None
         self.setEditTriggers(QAbstractItemView.EditTrigger.DoubleClicked
                              | QAbstractItemView.EditTrigger.EditKeyPressed
@@ -111,11 +112,19 @@ class TemplateTableView(QTableView):
         """Refit when a result's numbers need wider columns than the last fit gave
         (the first result after "—", a speed of three digits); never narrower, so
         that the table does not jump as edits come and go."""
+        lengths = self.table_model().column_text_lengths()
+        fitted = self._fitted_lengths
+        if len(lengths) == len(fitted) and all(n <= f for n, f in zip(lengths, fitted,
+                                                                      strict=True)):
+            return  # no text longer than at the last fit: the widths still fit
         before = list(self._content_widths)
         self.fit_columns()
         if len(before) == len(self._content_widths):
             self._content_widths = [max(a, b) for a, b in zip(before, self._content_widths,
                                                                strict=True)]
+            if len(fitted) == len(self._fitted_lengths):
+                self._fitted_lengths = [max(a, b) for a, b in zip(fitted, self._fitted_lengths,
+                                                                   strict=True)]
             self._spread_columns()
 
     def _remember_current(self) -> None:
@@ -152,6 +161,7 @@ class TemplateTableView(QTableView):
                 widest = max(widest, metrics.horizontalAdvance("0.00") + 4)
             widths.append(widest + pad)
         self._content_widths = widths
+        self._fitted_lengths = model.column_text_lengths()
         self._spread_columns()
 
     def _spread_columns(self) -> None:

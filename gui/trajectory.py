@@ -25,7 +25,7 @@ from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QPen, QResizeE
 from PySide6.QtWidgets import QGridLayout, QHBoxLayout, QLabel, QSplitter, QVBoxLayout, QWidget
 
 from otm.core import Result
-from otm.core.analysis.overrun import Overrun, overrun_of
+from otm.core.analysis.overrun import Overrun, overrun_at
 from otm.core.files.tables import SOLUTION_COLUMNS, columns
 from otm.core.model.result import Ejection
 from otm.core.model.units import UnitSystem
@@ -309,7 +309,7 @@ class TrajectoryPanel(QWidget):
     def _on_selection_changed(self) -> None:
         self.ejection = self._chosen_ejection()
         result = self.document.result
-        self.overrun = overrun_of(result, self.ejection) if (
+        self.overrun = overrun_at(result, self.ejection) if (
             result is not None and self.ejection is not None) else None
         self._draw_ejection()
         self._show_numbers()

@@ -38,6 +38,7 @@ vehicle is at rest has no overrun (the vehicle no longer moves). SI units.
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 from typing import Final
 
@@ -191,6 +192,28 @@ def overrun_of(result: Result, ejection: Ejection, step: float = STEP) -> Overru
                    sliding=bool(sliding[0]))
 
 
+def overrun_at(result: Result, ejection: Ejection) -> Overrun | None:
+    """:func:`overrun_of`, taken from :func:`overruns` when ``ejection`` is one of
+    the result's solutions (a view showing the selected solution asks again)."""
+    for solution, found in zip(result.solutions, overruns(result), strict=True):
+        if solution is ejection:
+            return found
+    return overrun_of(result, ejection)
+
+
 def overruns(result: Result) -> tuple[Overrun | None, ...]:
-    """:func:`overrun_of` for each of the result's solutions, in their order."""
-    return tuple(overrun_of(result, s) for s in result.solutions)
+    """:func:`overrun_of` for each of the result's solutions, in their order.
+
+    The answer for the last result asked about is kept (a result is frozen, so
+    its answer cannot change): the window's views ask for it several times per
+    edit.
+    """
+    global _last
+    if _last is not None and _last[0]() is result:
+        return _last[1]
+    found = tuple(overrun_of(result, s) for s in result.solutions)
+    _last = (weakref.ref(result), found)
+    return found
+
+
+_last: tuple[weakref.ref[Result], tuple[Overrun | None, ...]] | None = None

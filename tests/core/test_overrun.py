@@ -174,3 +174,16 @@ def test_the_answer_does_not_depend_on_the_step(straight, step):
     assert coarse is not None
     assert coarse.t == pytest.approx(fine.t, abs=2e-6)
     assert overrun_of(straight, dropped(straight, 1.0, 0.2, 24.0, 1.05), step=step) is None
+
+
+def test_the_answers_for_a_result_are_kept_and_equal_to_each_solutions_own():
+    from otm.core.analysis.overrun import overrun_at
+
+    result = solve(read_example()[0])
+    first = overruns(result)
+    assert overruns(result) is first  # asked again: the kept answer
+    assert first == tuple(overrun_of(result, s) for s in result.solutions)
+    assert overrun_at(result, result.solutions[1]) == first[1]
+    other = solve(dataclasses.replace(result.case, title="again"))
+    assert overruns(other) is not first  # another result is worked out anew
+    assert overruns(other) == first

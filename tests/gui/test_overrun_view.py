@@ -32,7 +32,7 @@ def panel(qtbot, document, selection):
 
 def test_the_top_view_draws_the_vehicle_at_the_overrun(qtbot, document, selection,
                                                        monkeypatch):
-    monkeypatch.setattr(trajectory, "overrun_of",
+    monkeypatch.setattr(trajectory, "overrun_at",
                         lambda result, e: HIT if e is result.solutions[1] else None)
     widget = TrajectoryPanel(document, selection)
     qtbot.addWidget(widget)

@@ -341,3 +341,19 @@ def test_the_scene_follows_the_case_units(qtbot, window):
     doc.edit(set_field(doc.case, "units", "si"), "Units")
     assert "(m)" in panel.plot.getAxis("bottom").labelText
     assert panel.cg_item.getData()[0][3] == pytest.approx(x_ft * FOOT)
+
+
+def test_a_hidden_scene_catches_up_with_the_edits_when_shown(qtbot, window):
+    """Behind the Plots tab the scene is not drawn on every edit; shown again, it
+    has every edit made meanwhile."""
+    from otm.core.model.edit import set_template_values
+
+    doc, panel = window.document, window.scene
+    window.centre.setCurrentIndex(0)  # the Plots tab
+    assert not panel.isVisible()
+    before = panel.cg_item.getData()[0][5]
+    doc.edit(set_template_values(doc.case, [(5, "ds", doc.case.templates[5].ds + 3.0)]), "ds")
+    assert panel.cg_item.getData()[0][5] == before  # not drawn while hidden
+    window.centre.setCurrentWidget(panel)
+    assert panel.cg_item.getData()[0][5] == pytest.approx(before + 3.0 * panel.per_metre,
+                                                           rel=1e-3, abs=1e-6)
