@@ -289,6 +289,50 @@ def test_points_dialog_asks_the_unit_and_previews(qtbot, tmp_path):
     assert dialog.chosen() == ("PENZD", "m")
 
 
+@pytest.mark.parametrize("insunits", [0, 6])
+def test_points_dialog_previews_a_drawing_and_asks_its_unit_only_when_unset(qtbot, tmp_path,
+                                                                           insunits):
+    from PySide6.QtWidgets import QDialogButtonBox
+
+    from otm.gui.scene_dialogs import PointsDialog
+    from tests.io.test_scene_points import write_dxf
+
+    path = tmp_path / "scene.dxf"
+    write_dxf(path, insunits, 1.0)
+    dialog = PointsDialog(path)
+    qtbot.addWidget(dialog)
+    ok = dialog.buttons.button(QDialogButtonBox.StandardButton.Ok)
+    rows = {dialog.table.item(r, 1).text(): r for r in range(dialog.table.rowCount())}
+    assert {"T0", "T1", "T2", "POR"} <= set(rows)
+    assert dialog.table.item(rows["T1"], 2).text() == "100.000"
+    assert dialog.table.item(rows["T1"], 4).text() == "100.0"  # the INSERT's rotation
+    assert not dialog.order.isEnabled()
+    if insunits == 0:
+        assert not ok.isEnabled()
+        assert "$INSUNITS is not set" in dialog.note.text()
+        dialog.units.setCurrentIndex(dialog.units.findData("ft"))
+        assert ok.isEnabled()
+        assert dialog.chosen() == (None, "ft")
+    else:
+        assert ok.isEnabled()  # the drawing says its unit
+        assert "the drawing's: m" in dialog.units.itemText(0)
+        assert dialog.chosen() == (None, None)
+
+
+def test_points_dialog_names_a_damaged_drawing_and_refuses_it(qtbot, tmp_path):
+    from PySide6.QtWidgets import QDialogButtonBox
+
+    from otm.gui.scene_dialogs import PointsDialog
+
+    path = tmp_path / "broken.dxf"
+    path.write_text("0\nSECTION\n2\nHEADER\nthis is not a drawing\n")
+    dialog = PointsDialog(path)
+    qtbot.addWidget(dialog)
+    dialog.units.setCurrentIndex(dialog.units.findData("m"))
+    assert not dialog.buttons.button(QDialogButtonBox.StandardButton.Ok).isEnabled()
+    assert "DXF" in dialog.note.text()
+
+
 def test_the_scene_follows_the_case_units(qtbot, window):
     from otm.core.model.edit import set_field
 
@@ -297,3 +341,19 @@ def test_the_scene_follows_the_case_units(qtbot, window):
     doc.edit(set_field(doc.case, "units", "si"), "Units")
     assert "(m)" in panel.plot.getAxis("bottom").labelText
     assert panel.cg_item.getData()[0][3] == pytest.approx(x_ft * FOOT)
+
+
+def test_a_hidden_scene_catches_up_with_the_edits_when_shown(qtbot, window):
+    """Behind the Plots tab the scene is not drawn on every edit; shown again, it
+    has every edit made meanwhile."""
+    from otm.core.model.edit import set_template_values
+
+    doc, panel = window.document, window.scene
+    window.centre.setCurrentIndex(0)  # the Plots tab
+    assert not panel.isVisible()
+    before = panel.cg_item.getData()[0][5]
+    doc.edit(set_template_values(doc.case, [(5, "ds", doc.case.templates[5].ds + 3.0)]), "ds")
+    assert panel.cg_item.getData()[0][5] == before  # not drawn while hidden
+    window.centre.setCurrentWidget(panel)
+    assert panel.cg_item.getData()[0][5] == pytest.approx(before + 3.0 * panel.per_metre,
+                                                           rel=1e-3, abs=1e-6)
