@@ -131,3 +131,18 @@ def test_the_second_example_is_installed_and_no_qt_is_imported():
     assert done.returncode == 0, done.stderr
     assert resource(EXAMPLES["two-occupants"]).is_file()
     assert for_occupant(read_example("two-occupants")[0], 1).occupant_name == "2L"
+
+
+def test_a_workbook_row_of_occupant_60_is_refused_by_its_cell(capsys, tmp_path):
+    book = tmp_path / "two.xlsx"
+    run(capsys, "convert", "--example", "two-occupants", "-o", str(book))
+    wb = openpyxl.load_workbook(book)
+    ws = wb["Case"]
+    row = ws.max_row + 1
+    ws.cell(row, 2, "9L")
+    ws.cell(row, 4, "occupants[60].name")
+    wb.save(book)
+    status, _, err = run(capsys, "solve", str(book))
+    assert status == EXIT_USER_ERROR
+    assert f"Case!B{row}" in err
+    assert "at most 50 occupants" in err

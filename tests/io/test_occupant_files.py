@@ -130,3 +130,40 @@ def test_a_file_with_problems_in_occupant_2_opens_for_editing(tmp_path):
     case, _, problems = read_case_for_editing(path)
     assert [p.where for p in problems] == ["occupants[1].occupant.gamma"]
     assert case.others[0].occupant.gamma == pytest.approx(-2.0 * 0.3048)
+
+
+def _mutations(data: object, path: tuple = ()):
+    """Every place in ``data`` with a few hostile replacements for its value."""
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield from _mutations(value, (*path, key))
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            yield from _mutations(value, (*path, i))
+    for bad in (None, "x", [], {}, -1e308, True):
+        yield path, bad
+
+
+def _set(data: object, path: tuple, value: object) -> object:
+    if not path:
+        return value
+    out = json.loads(json.dumps(data))
+    here = out
+    for key in path[:-1]:
+        here = here[key]
+    here[path[-1]] = value
+    return out
+
+
+def test_no_value_anywhere_in_an_occupants_list_crashes_the_reader():
+    data = {k: v for k, v in _two_data().items() if k != "templates"}
+    data["templates"] = _two_data()["templates"][:3]
+    count = refused = 0
+    for path, bad in _mutations(data["occupants"], ("occupants",)):
+        try:
+            parse_case(json.dumps(_set(data, path, bad)))
+        except CaseError as exc:  # the only way a case file is refused: with its problems
+            refused += bool(exc.problems)
+        count += 1
+    assert count > 200
+    assert refused > count // 2
