@@ -123,6 +123,10 @@ class MainWindow(QMainWindow):
                                          Qt.DockWidgetArea.BottomDockWidgetArea)
         # The left column runs the window's full height; Table 2 sits under the plots.
         self.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
+        # A column added to Table 1 (the μ column, x, y input's Δs): the left column
+        # widens to show it, once the table has refit its columns.
+        self.templates.model.modelReset.connect(
+            lambda: QTimer.singleShot(0, self._widen_templates_dock))
 
         self.status = SteadyLabel()
         self.statusBar().addWidget(self.status, 1)
@@ -204,6 +208,13 @@ class MainWindow(QMainWindow):
                          [templates, column - templates], Qt.Orientation.Vertical)
         table = min(self.solutions.content_height() + 24, int(height * 0.3))
         self.resizeDocks([self.solutions_dock], [table], Qt.Orientation.Vertical)
+
+    def _widen_templates_dock(self) -> None:
+        """As wide as every column of Table 1 needs, up to 45 % of the window;
+        never narrower than the user made it."""
+        need = min(self.templates.content_width(), int(self.width() * 0.45))
+        if self.templates_dock.isVisible() and need > self.templates_dock.width():
+            self.resizeDocks([self.templates_dock], [need], Qt.Orientation.Horizontal)
 
     def _save_layout(self) -> None:
         settings = QSettings()

@@ -83,3 +83,26 @@ def test_the_uncertainty_block_shows_its_texts_whole(qtbot, tmp_path, width, hei
     longest = max(metrics.horizontalAdvance(s.label) for s in INPUTS)
     assert table.columnWidth(INPUT_COLUMN) >= longest + 30  # text, frame and arrow
     assert table.columnWidth(7) >= metrics.horizontalAdvance("each x, y") + 8
+
+
+@pytest.mark.parametrize(("width", "height"), SIZES)
+@pytest.mark.parametrize("change", ["drag factor", "x, y entry"])
+def test_a_column_added_to_table_1_widens_the_left_column_to_show_it(qtbot, tmp_path, width,
+                                                                    height, change):
+    from otm.core.model.edit import set_field, set_template_values
+
+    window = _window(qtbot, tmp_path, width, height)
+    document, view = window.document, window.templates.view
+    before = window.templates_dock.width()
+    case = document.case
+    document.edit(set_template_values(case, [(9, "drag_factor", 0.75)])
+                  if change == "drag factor" else set_field(case, "path_input", "xy"), change)
+    qtbot.waitUntil(lambda: window.templates_dock.width() > before)
+    for _ in range(4):
+        QApplication.processEvents()
+    model = window.templates.model
+    last = view.visualRect(model.index(model.sum_row, model.columnCount() - 1))
+    assert view.viewport().rect().contains(last)  # the new column and Σ whole, no scrolling
+    assert window.templates_dock.width() <= 0.45 * width + 1
+    assert window.plots.plots["longitudinal"].getPlotItem().vb.sceneBoundingRect().height() \
+        >= 150
