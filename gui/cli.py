@@ -32,15 +32,10 @@ from otm.core import (
 )
 from otm.core.analysis.plausibility import check
 from otm.core.files.casefile import read_example
-from otm.core.model.case import Problem
-from otm.core.model.occupants import (
-    for_occupant,
-    occupant_count,
-    occupant_index,
-    occupant_label,
-    solve_occupants,
-)
+from otm.core.model.occupants import for_occupant, occupant_label, solve_occupants
 from otm.resources import EXAMPLES
+
+from .cli_occupants import check_blocks, chosen_occupant, print_solve, warn_occupants
 
 EXIT_USER_ERROR = 2
 COMMANDS = ("solve", "convert", "report", "uncertainty", "fit-drag", "scene")
@@ -80,19 +75,7 @@ def load_document(path: str | None, example: bool | str) -> CaseDocument:
         print(f"otm: warning: {source}: {note}", file=sys.stderr)
     if case.uncertainty is not None or any(e.uncertainty for e in case.others):
         # Every command checks the block, the application only marks it (to be fixed there).
-        from otm.core.analysis.uncertainty import specs_of
-
-        for i in range(occupant_count(case)):
-            view = for_occupant(case, i)
-            if view.uncertainty is None:
-                continue
-            try:
-                specs_of(view)
-            except CaseError as exc:
-                named = exc.problems if not case.others else [
-                    Problem(f"occupants[{i}] ({occupant_label(case, i)}): {p.where}",
-                            p.message, p.row, p.field) for p in exc.problems]
-                raise CaseError(named, source) from None
+        check_blocks(case, source)
     return document
 
 
@@ -114,14 +97,6 @@ def warn_if_solvable(case: Case, source: str) -> None:
     is the command's own error to report, or not), for each of its occupants."""
     if not validate(case):
         warn_occupants(case, solve_occupants(case), source)
-
-
-def warn_occupants(case: Case, results: Sequence[Result], source: str) -> None:
-    """:func:`warn_implausible` for each occupant's result, named by the occupant
-    in a case of several."""
-    for i, result in enumerate(results):
-        named = f"{source} (occupant {occupant_label(case, i)})" if case.others else source
-        warn_implausible(result, named)
 
 
 def describe_error(exc: CaseError) -> str:
@@ -367,7 +342,10 @@ def run_uncertainty(args: argparse.Namespace) -> int:
 
     out = check_output(args.keep, "--keep", (".otm", ".xlsx")) if args.keep else None
     document = load_document(args.case, args.example)
-    index = chosen_occupant(document.case, args.occupant)
+    try:
+        index = chosen_occupant(document.case, args.occupant)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
     case = for_occupant(document.case, index)
     name = occupant_label(document.case, index) if document.case.others else None
     warn_if_solvable(case, source_name(args))
@@ -381,18 +359,6 @@ def run_uncertainty(args: argparse.Namespace) -> int:
         kept = document.with_run(result)
         write_output(out, lambda: save_document(kept, out))
     return 0
-
-
-def chosen_occupant(case: Case, name: str | None) -> int:
-    """The index of the occupant ``--occupant NAME`` names (the first without one)."""
-    if name is None:
-        return 0
-    try:
-        return occupant_index(case, name)
-    except KeyError:
-        names = ", ".join(occupant_label(case, i) for i in range(occupant_count(case)))
-        raise UsageError(f"--occupant {name}: the case has no occupant of that name; its "
-                         f"occupants are {names}") from None
 
 
 def run_convert(args: argparse.Namespace) -> int:
@@ -542,12 +508,7 @@ def run_solve(args: argparse.Namespace) -> int:
 
     case = load(args.case, args.example)
     if case.others:
-        from otm.core.files.occupants_out import occupants_report, occupants_to_json
-
-        results = solve_occupants(case)
-        warn_occupants(case, results, source_name(args))
-        sys.stdout.write(dumps(occupants_to_json(case, results)) + "\n" if args.json
-                         else occupants_report(case, results))
+        print_solve(case, args.json, source_name(args))
         return 0
     result = solve(case)
     warn_implausible(result, source_name(args))

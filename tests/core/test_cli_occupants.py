@@ -146,3 +146,13 @@ def test_a_workbook_row_of_occupant_60_is_refused_by_its_cell(capsys, tmp_path):
     assert status == EXIT_USER_ERROR
     assert f"Case!B{row}" in err
     assert "at most 50 occupants" in err
+
+
+def test_a_bad_uncertainty_key_of_occupant_2_is_named_by_its_place(capsys, tmp_path):
+    data = json.loads(resource(EXAMPLES["two-occupants"]).read_text(encoding="utf-8"))
+    data["occupants"][1]["uncertainty"]["occupant.chi"] = {"dist": "normal", "sd": -1}
+    path = tmp_path / "bad.otm"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    status, _, err = run(capsys, "solve", str(path))
+    assert status == EXIT_USER_ERROR
+    assert "occupants[1].uncertainty.occupant.chi: sd must not be negative" in err
