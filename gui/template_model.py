@@ -258,11 +258,11 @@ class TemplateTableModel(QAbstractTableModel):
         return None
 
     def column_text_lengths(self) -> list[int]:
-        """The most characters any cell of each column shows (its header included)."""
+        """The most characters any cell of each column shows (headers left out:
+        they change only with a reset, which refits the columns anyway)."""
         if self._grid is None:
             self._grid = self._build_grid()
-        lengths = [len(str(self.headerData(c, Qt.Orientation.Horizontal)))
-                   for c in range(self.columnCount())]
+        lengths = [0] * self.columnCount()
         for row in self._grid[int(Qt.ItemDataRole.DisplayRole)]:
             for c, text in enumerate(row):
                 if text is not None and len(str(text)) > lengths[c]:

@@ -106,3 +106,41 @@ def test_a_column_added_to_table_1_widens_the_left_column_to_show_it(qtbot, tmp_
     assert window.templates_dock.width() <= 0.45 * width + 1
     assert window.plots.plots["longitudinal"].getPlotItem().vb.sceneBoundingRect().height() \
         >= 150
+
+
+@pytest.mark.parametrize(("width", "height"), SIZES)
+def test_every_table_1_number_shows_whole_at_start_and_after_opening_a_case(qtbot, tmp_path,
+                                                                           width, height,
+                                                                           monkeypatch):
+    """As in the program, the first result arrives after the table has been laid
+    out (here always: no edit waits for its solve)."""
+    from PySide6.QtCore import Qt
+
+    import otm.gui.solver
+
+    monkeypatch.setattr(otm.gui.solver, "DEFAULT_WAIT", 0.0)
+    window = _window(qtbot, tmp_path, width, height)
+    view, model = window.templates.view, window.templates.model
+    qtbot.waitUntil(lambda: window.document.result is not None)
+    for _ in range(4):
+        QApplication.processEvents()
+
+    def elided() -> list[str]:
+        metrics = view.fontMetrics()
+        cut = []
+        for column in range(model.columnCount()):
+            room = view.horizontalHeader().sectionSize(column) - 8  # margins and grid line
+            for row in range(model.rowCount()):
+                text = str(model.data(model.index(row, column), Qt.ItemDataRole.DisplayRole)
+                           or "")
+                if metrics.horizontalAdvance(text) > room:
+                    cut.append(f"row {row}, column {column}: {text!r}")
+        return cut
+
+    assert window.document.result is not None
+    assert elided() == []
+    window.open_example()
+    qtbot.waitUntil(lambda: window.document.result.case is window.document.case)
+    for _ in range(4):
+        QApplication.processEvents()
+    assert elided() == []
