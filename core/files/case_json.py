@@ -36,9 +36,10 @@ from ..model.case import (
 )
 from ..model.case_dict import FORMAT, VERSION, case_to_dict
 from ..model.uncertainty_block import merged_block
-from ..model.units import UNIT_NAMES, Quantity, UnitSystem, unit_system
+from ..model.units import UNIT_NAMES, unit_system
 from . import saved_run, scene_block
 from .document import CaseDocument
+from .json_reader import Reader, kind, show
 from .occupant_json import as_given, read_blocks, read_entries
 
 MAX_FILE_BYTES = 20 * 1024 * 1024
@@ -54,125 +55,6 @@ _TEMPLATE_FIELDS = {"ds", "x", "y", "roll", "yaw", "drag_factor"}
 
 class CaseWarning(UserWarning):
     """Something in a case file that was read but not understood."""
-
-
-class _Reader:
-    """Pulls typed values out of parsed JSON, noting every problem and warning."""
-
-    def __init__(self, system: UnitSystem) -> None:
-        self.system = system
-        self.problems: list[Problem] = []
-        self.warnings: list[str] = []
-        self.absent: set[str] = set()
-        self.covered: set[str] = set()
-
-    def problem(self, where: str, message: str, row: int | None = None,
-                field: str | None = None) -> None:
-        self.covered.add(where)
-        # A missing section was reported once; its fields are not reported again.
-        if self._under_absent(where):
-            return
-        self.problems.append(Problem(where, message, row, field))
-
-    def cover(self, *wheres: str) -> None:
-        """Note places whose values stand in for a problem already reported."""
-        self.covered.update(wheres)
-
-    def covers(self, where: str) -> bool:
-        """Whether a problem at ``where`` was reported, or stems from one that was.
-
-        ``"template 3, y"`` is covered by ``"template 3"`` (a row that is not an
-        object) and ``"rest.x"`` by a missing ``rest`` section.
-        """
-        return (where in self.covered or where.split(",")[0] in self.covered
-                or where in self.absent or self._under_absent(where))
-
-    def _under_absent(self, where: str) -> bool:
-        """Whether ``where`` is a field of a section that is missing."""
-        return any(where.startswith(name + ".") for name in self.absent)
-
-    def section(self, data: dict[str, Any], name: str, where: str | None = None
-                ) -> dict[str, Any]:
-        """The object ``data[name]`` (``where`` names it, by default ``name``)."""
-        where = where or name
-        value = data.get(name)
-        if value is None or not isinstance(value, dict):
-            self.problem(where, "is missing" if value is None
-                         else f"must be an object {{...}}, not {_kind(value)}")
-            self.absent.add(where)
-            return {}
-        return value
-
-    def unknown(self, data: dict[str, Any], known: set[str], where: str) -> None:
-        for key in data:
-            if key not in known:
-                self.warnings.append(f"{where}{key}: unknown field, ignored")
-
-    def number(self, data: dict[str, Any], key: str, where: str, quantity: Quantity,
-               default: float | None = None, row: int | None = None) -> float:
-        """The SI value of ``data[key]``; NaN (and a problem) if it is unusable."""
-        if key not in data or data[key] is None:
-            if default is not None:
-                return default
-            self.problem(where, "is missing", row, key)
-            return math.nan
-        value = data[key]
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.problem(where, f"{_show(value)} is not a number", row, key)
-            return math.nan
-        try:
-            number = float(value)
-        except OverflowError:  # an integer beyond the float range
-            number = math.inf
-        if not math.isfinite(number):
-            self.problem(where, f"{_show(value)} is not a finite number", row, key)
-            return math.nan
-        return self.system.to_si(number, quantity)
-
-    def optional(self, data: dict[str, Any], key: str, where: str, quantity: Quantity,
-                 row: int | None = None) -> float | None:
-        """The SI value of an optional ``data[key]``; None if it is absent or null."""
-        if data.get(key) is None:
-            return None
-        return self.number(data, key, where, quantity, row=row)
-
-    def choice(self, data: dict[str, Any], key: str, where: str, options: tuple[str, ...],
-               default: str) -> str:
-        value = data.get(key, default)
-        if value not in options:
-            self.problem(where, f"{_show(value)} is not one of {', '.join(options)}")
-            return default
-        return str(value)
-
-    def flag(self, data: dict[str, Any], key: str, where: str, default: bool) -> bool:
-        value = data.get(key, default)
-        if not isinstance(value, bool):
-            self.problem(where, f"{_show(value)} must be true or false")
-            return default
-        return value
-
-
-def _kind(value: object) -> str:
-    if isinstance(value, list):
-        return "a list"
-    if isinstance(value, str):
-        return "a string"
-    if isinstance(value, dict):
-        return "an object"
-    return _show(value)
-
-
-def _show(value: object) -> str:
-    text = json.dumps(value, ensure_ascii=False) if _jsonable(value) else repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
-
-
-def _jsonable(value: object) -> bool:
-    try:
-        json.dumps(value)
-    except (TypeError, ValueError):
-        return False
-    return True
 
 
 class UnsolvableCaseError(CaseError):
@@ -205,27 +87,27 @@ def document_from_dict(data: object, source: str | None = None,
     named relative to ``folder``) and the warnings about it, from parsed JSON;
     raises CaseError with every problem of the case."""
     if not isinstance(data, dict):
-        raise CaseError([Problem("file", f"must hold one JSON object, not {_kind(data)}")], source)
-    early = _Reader(unit_system("us"))
+        raise CaseError([Problem("file", f"must hold one JSON object, not {kind(data)}")], source)
+    early = Reader(unit_system("us"))
     if data.get("format") != FORMAT:
-        early.problem("format", f"{_show(data.get('format'))} is not \"{FORMAT}\"; "
+        early.problem("format", f"{show(data.get('format'))} is not \"{FORMAT}\"; "
                       "this is not an OTM case file")
     if data.get("version") != VERSION:
-        early.problem("version", f"{_show(data.get('version'))} is not supported; "
+        early.problem("version", f"{show(data.get('version'))} is not supported; "
                       f"this program reads version {VERSION}")
     units = data.get("units")
     if units not in UNIT_NAMES:
         early.problem("units", "is missing" if units is None
-                      else f"{_show(units)} is not \"us\" or \"si\"")
+                      else f"{show(units)} is not \"us\" or \"si\"")
         units = "us"
     readable = not early.problems  # an OTM case of a known version and known units
-    r = _Reader(unit_system(str(units)))
+    r = Reader(unit_system(str(units)))
     r.problems, r.warnings = early.problems, early.warnings
     r.unknown(data, _TOP_FIELDS, "")
 
     title = data.get("title", "")
     if not isinstance(title, str):
-        r.problem("title", f"{_show(title)} must be text")
+        r.problem("title", f"{show(title)} must be text")
         title = ""
 
     veh = r.section(data, "vehicle")
@@ -250,7 +132,7 @@ def document_from_dict(data: object, source: str | None = None,
 
     uncertainty = data.get("uncertainty")
     if uncertainty is not None and not isinstance(uncertainty, dict):
-        r.problem("uncertainty", f"must be an object {{...}}, not {_kind(uncertainty)}")
+        r.problem("uncertainty", f"must be an object {{...}}, not {kind(uncertainty)}")
         uncertainty = None
     elif uncertainty is not None and _holds_nonfinite(uncertainty):
         r.problem("uncertainty", "holds NaN or Infinity, which is not a number a case file "
@@ -290,19 +172,19 @@ def document_from_dict(data: object, source: str | None = None,
 _as_given = as_given
 
 
-def _templates(r: _Reader, rows: object, path_input: str) -> list[Template]:
+def _templates(r: Reader, rows: object, path_input: str) -> list[Template]:
     if rows is None:
         r.problem("templates", "is missing")
         return []
     if not isinstance(rows, list):
-        r.problem("templates", f"must be a list [...], not {_kind(rows)}")
+        r.problem("templates", f"must be a list [...], not {kind(rows)}")
         return []
     out = []
     lead = "x" if path_input == "xy" else "ds"
     for i, row in enumerate(rows):
         here = f"template {i}"
         if not isinstance(row, dict):
-            r.problem(here, f"must be an object {{...}}, not {_kind(row)}", i)
+            r.problem(here, f"must be an object {{...}}, not {kind(row)}", i)
             # A stand-in keeps the later rows' numbers.
             out.append(Template(y=math.nan, roll=math.nan, yaw=math.nan,
                                 ds=math.nan if lead == "ds" else None,

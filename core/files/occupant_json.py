@@ -5,20 +5,18 @@ Each entry of ``occupants`` holds a ``name``, the three objects of one
 occupant and, optionally, its own ``uncertainty`` block (the keys that name
 ``occupant.*``, ``slide.*`` and ``rest.*``). A problem in an entry names its
 place: ``occupants[1].occupant.portal``. Used by :mod:`otm.core.files.case_json`,
-whose reader (``_Reader``) collects the problems.
+whose reader (:class:`~otm.core.files.json_reader.Reader`) collects the problems.
 """
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..model.case import PORTALS, Ejectee, Occupant, Problem, Rest, Slide, seat_from_offsets
 from ..model.uncertainty_block import is_own_key
 from ..model.units import FOOT
-
-if TYPE_CHECKING:
-    from .case_json import _Reader
+from .json_reader import Reader
 
 DEFAULT_GAMMA = 2.0 * FOOT  # [m], the paper's nominal γ
 DEFAULT_TOLERANCE = 2.0 * FOOT  # [m]
@@ -30,7 +28,7 @@ MAX_OCCUPANTS = 50
 """The most occupants one case may hold."""
 
 
-def read_blocks(r: _Reader, holder: dict[str, Any], prefix: str,
+def read_blocks(r: Reader, holder: dict[str, Any], prefix: str,
                 units: str) -> tuple[Occupant, Slide, Rest, bool]:
     """One occupant's ``occupant``, ``slide`` and ``rest`` objects of ``holder``
     (the file's top level, prefix "", or an entry of ``occupants``, prefix
@@ -52,7 +50,7 @@ def read_blocks(r: _Reader, holder: dict[str, Any], prefix: str,
     return occupant, slide, rest, "lateral" in occ or "height" in occ
 
 
-def read_entries(r: _Reader, data: dict[str, Any], units: str,
+def read_entries(r: Reader, data: dict[str, Any], units: str,
                  block: dict[str, Any] | None) -> tuple[list[Ejectee], set[str]]:
     """The occupants of a file's ``occupants`` list (at least one entry, a
     stand-in where the list is unusable) and the prefixes of the entries whose
@@ -64,7 +62,7 @@ def read_entries(r: _Reader, data: dict[str, Any], units: str,
                   "and rest, not both")
     if not isinstance(rows, list) or not rows:
         r.problem("occupants", "must be a list of at least one occupant [{...}, ...]" +
-                  ("" if isinstance(rows, list) else f", not {_kind(rows)}"))
+                  ("" if isinstance(rows, list) else f", not {kind(rows)}"))
         rows = [{}]
         r.absent.add("occupants[0]")
     if len(rows) > MAX_OCCUPANTS:
@@ -81,20 +79,20 @@ def read_entries(r: _Reader, data: dict[str, Any], units: str,
     for i, row in enumerate(rows):
         prefix = f"occupants[{i}]."
         if not isinstance(row, dict):
-            r.problem(f"occupants[{i}]", f"must be an object {{...}}, not {_kind(row)}")
+            r.problem(f"occupants[{i}]", f"must be an object {{...}}, not {kind(row)}")
             r.absent.add(f"occupants[{i}]")
             row = {}
         r.unknown(row, ENTRY_FIELDS, prefix)
         name = row.get("name", "")
         if not isinstance(name, str):
-            r.problem(prefix + "name", f"{_kind(name)} must be text")
+            r.problem(prefix + "name", f"{kind(name)} must be text")
             name = ""
         occupant, slide, rest, by_offsets = read_blocks(r, row, prefix, units)
         if by_offsets:
             offsets.add(prefix)
         own = row.get("uncertainty")
         if own is not None and not isinstance(own, dict):
-            r.problem(prefix + "uncertainty", f"must be an object {{...}}, not {_kind(own)}")
+            r.problem(prefix + "uncertainty", f"must be an object {{...}}, not {kind(own)}")
             own = None
         for key in (own or {}):
             if not is_own_key(key):
@@ -119,7 +117,7 @@ def as_given(problem: Problem, offsets: bool | set[str]) -> Problem:
     return problem
 
 
-def _occupant(r: _Reader, occ: dict[str, Any], where: str) -> Occupant:
+def _occupant(r: Reader, occ: dict[str, Any], where: str) -> Occupant:
     chi = r.number(occ, "chi", f"{where}.chi", "length")
     polar = "rho" in occ or "phi" in occ
     offsets = "lateral" in occ or "height" in occ
@@ -150,7 +148,7 @@ def _occupant(r: _Reader, occ: dict[str, Any], where: str) -> Occupant:
     )
 
 
-def _kind(value: object) -> str:
+def kind(value: object) -> str:
     if isinstance(value, list):
         return "a list"
     if isinstance(value, str):
