@@ -1,6 +1,7 @@
 """The code checks that run with the tests: ruff, mypy and the import contracts
-that keep ``otm.core`` free of Qt, pyqtgraph and ``otm.gui`` and its layers
-(files on analysis on model) importing downwards only."""
+that keep ``otm.core`` free of Qt, pyqtgraph and ``otm.gui``, its layers (files
+on analysis on model) importing downwards only, and the program free of scipy
+(the tests use it to check the model; the bundle leaves its 75 MB out)."""
 
 from __future__ import annotations
 

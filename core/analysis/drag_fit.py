@@ -13,11 +13,13 @@ theirs, so ṡ0² = 2g(μ Σ_free Δs_j + Σ_own μ_j Δs_j), again linear in μ
 
     μ = (ṡ0² / (2g) − Σ_own μ_j Δs_j) / Σ_free Δs_j.
 
-The model's own ṡ0 (:class:`otm.core.model.vehicle.VehicleMotion`) is then
-checked against the known speed with a root finder (scipy's ``brentq``),
-which also refines μ if the closed form is off by rounding; a known speed
-the free intervals cannot reach within the drag factor's limits is an error
-that says why.
+Because ṡ0² is linear in μ, the model's own ṡ0
+(:class:`otm.core.model.vehicle.VehicleMotion`) at the two ends of the drag
+factor's range gives the same μ by interpolating ṡ0², whatever the model's
+rounding; one more interpolation from there takes up what is left (no general
+root finder is needed, and the program does not carry scipy for it). A known
+speed the free intervals cannot reach within the drag factor's limits is an
+error that says why.
 """
 
 from __future__ import annotations
@@ -26,7 +28,6 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..model.case import Case, CaseError, Problem, check
 from ..model.limits import MAX_DRAG_FACTOR, MIN_DRAG_FACTOR
@@ -89,12 +90,20 @@ def fit_drag_factor(case: Case, trip_speed: float | None = None) -> DragFit:
             f"{unit}"))])
     ds = before.ds
     own = sum(float(before.drag_factors[i] * ds[i]) for i in range(1, len(ds)) if i not in free)
-    guess = (target**2 / (2.0 * G) - own) / float(np.sum(ds[free]))
-    guess = min(max(guess, MIN_DRAG_FACTOR), MAX_DRAG_FACTOR)
-    if abs(gap(guess)) <= 1e-12 * target:
-        mu = guess
-    else:
-        mu = float(brentq(gap, MIN_DRAG_FACTOR, MAX_DRAG_FACTOR, xtol=1e-14, rtol=1e-15))
+    mu = (target**2 / (2.0 * G) - own) / float(np.sum(ds[free]))
+    mu = min(max(mu, MIN_DRAG_FACTOR), MAX_DRAG_FACTOR)
+    # ṡ0² = a + b μ: interpolate it between two evaluations, twice at most.
+    lo_mu, lo_sq = MIN_DRAG_FACTOR, (low + target) ** 2
+    for _ in range(2):
+        miss = gap(mu)
+        if abs(miss) <= 1e-12 * target:
+            break
+        sq = (miss + target) ** 2
+        if sq == lo_sq:
+            break
+        mu_next = mu + (target**2 - sq) * (mu - lo_mu) / (sq - lo_sq)
+        lo_mu, lo_sq = mu, sq
+        mu = min(max(mu_next, MIN_DRAG_FACTOR), MAX_DRAG_FACTOR)
     fitted = _with_drag(case, mu)
     return DragFit(drag_factor=mu, trip_speed=VehicleMotion(fitted).trip_speed, target=target,
                    before_drag_factor=case.vehicle.drag_factor,

@@ -167,3 +167,23 @@ def test_the_known_trip_speed_does_not_date_a_kept_run_but_a_segment_does(exampl
         example.vehicle, known_trip_speed=60 * MPH))
     assert inputs_digest(known) == inputs_digest(example)
     assert inputs_digest(case) != inputs_digest(example)
+
+
+@pytest.mark.parametrize("target_mph", [55.0, 72.0, 90.0])
+@pytest.mark.parametrize("segments", [False, True])
+def test_the_fitted_drag_factor_is_the_root_scipy_finds(example, case, target_mph, segments):
+    """The fit's closed form and interpolation of ṡ0² against a general root
+    finder on the model's own trip speed."""
+    from scipy.optimize import brentq
+
+    base = case if segments else example
+
+    def gap(mu: float) -> float:
+        varied = dataclasses.replace(base, vehicle=dataclasses.replace(base.vehicle,
+                                                                       drag_factor=mu))
+        return VehicleMotion(varied).trip_speed - target_mph * MPH
+
+    expected = brentq(gap, 0.01, 5.0, xtol=1e-14, rtol=1e-15)
+    fit = fit_drag_factor(base, target_mph * MPH)
+    assert fit.drag_factor == pytest.approx(expected, rel=1e-10)
+    assert fit.trip_speed == pytest.approx(target_mph * MPH, rel=1e-12)
