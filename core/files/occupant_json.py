@@ -16,7 +16,7 @@ from typing import Any
 from ..model.case import PORTALS, Ejectee, Occupant, Problem, Rest, Slide, seat_from_offsets
 from ..model.uncertainty_block import is_own_key
 from ..model.units import FOOT
-from .json_reader import Reader
+from .json_reader import Reader, kind
 
 DEFAULT_GAMMA = 2.0 * FOOT  # [m], the paper's nominal γ
 DEFAULT_TOLERANCE = 2.0 * FOOT  # [m]
@@ -148,11 +148,3 @@ def _occupant(r: Reader, occ: dict[str, Any], where: str) -> Occupant:
     )
 
 
-def kind(value: object) -> str:
-    if isinstance(value, list):
-        return "a list"
-    if isinstance(value, str):
-        return "a string"
-    if isinstance(value, dict):
-        return "an object"
-    return repr(value)
