@@ -146,5 +146,3 @@ def _occupant(r: Reader, occ: dict[str, Any], where: str) -> Occupant:
         gamma=r.number(occ, "gamma", f"{where}.gamma", "length", DEFAULT_GAMMA),
         portal=r.choice(occ, "portal", f"{where}.portal", PORTALS, "leading"),
     )
-
-
