@@ -1,6 +1,8 @@
 """The report's part for each further occupant of a case of several: its
 Table 2 (with its near misses, candidates and bands) under its name, its seat
-and portal, and the top and side views of each of its solutions.
+and portal, its point-of-rest plots (Figs 5–6: Figs 3–4 are the vehicle's,
+the same for every occupant) and the top and side views of each of its
+solutions.
 
 The first occupant is the report's own case; each further one is reported
 from its single-occupant case (:func:`otm.core.model.occupants.for_occupant`),
@@ -31,9 +33,11 @@ def seat_sentence(report: Report, name: str) -> str:
             f"{report.show(o.chi_dot, 'speed', 2, True)}.")
 
 
-def occupant_section(report: Report, name: str, solutions: Sequence[Block]) -> list[Block]:
+def occupant_section(report: Report, name: str, solutions: Sequence[Block],
+                     figures: Sequence[Block] = ()) -> list[Block]:
     """One further occupant's part: ``solutions`` (its Table 2 section, as the
-    report's own) under its name, then a page per solution with its views."""
+    report's own) under its name, ``figures`` (its Figs 5–6) on a page of their
+    own, then a page per solution with its views."""
     body = [b for b in solutions if not isinstance(b, Anchor)]
     if body and isinstance(body[0], Paragraph):
         body = body[1:]  # the section's heading, named for this occupant below
@@ -42,6 +46,8 @@ def occupant_section(report: Report, name: str, solutions: Sequence[Block]) -> l
         Paragraph(seat_sentence(report, name), SMALL),
         *body,
     ]
+    if figures:
+        out += [PageBreak(), *figures]
     for i, e in enumerate(report.result.solutions, 1):
         rolls = format_number(abs(e.roll_number), 3)
         out += [PageBreak(), *ejection_page(

@@ -315,7 +315,9 @@ def build_blocks(report: Report) -> list[Block]:
     blocks += [PageBreak(), *solutions_section(report)]
     blocks += views_section(report)
     for name, other in report.other_occupants():
-        blocks += [PageBreak(), *occupant_section(other, name, solutions_section(other))]
+        figures = [por_chart(other, "x", name), por_chart(other, "y", name)]
+        blocks += [PageBreak(), *occupant_section(other, name, solutions_section(other),
+                                                  figures)]
     blocks += uncertainty_section(report)
     blocks += [PageBreak(), *method_section(report)]
     blocks += audit_section(report)
@@ -674,8 +676,9 @@ def yaw_chart(report: Report) -> Chart:
                  xrange=xr, marks=_solution_marks(report))
 
 
-def por_chart(report: Report, axis: str) -> Chart:
-    """Fig 5 (``axis`` "x") or Fig 6 ("y"): landing and points of rest over the roll."""
+def por_chart(report: Report, axis: str, occupant: str | None = None) -> Chart:
+    """Fig 5 (``axis`` "x") or Fig 6 ("y"): landing and points of rest over the roll
+    (of the named ``occupant``, for a further occupant of a case of several)."""
     res, case, s = report.result, report.case, report.system
     c = res.curves
     x = np.abs(c.roll_number)
@@ -702,10 +705,13 @@ def por_chart(report: Report, axis: str) -> Chart:
                "solutions (computed POR at μ*)", marker="star", fill=0, size=8.5,
                edge=Ink(0.4), halo=True, texts=[str(i) for i in range(1, len(sols) + 1)]),
     ]
+    figure = "Fig 5" if axis == "x" else "Fig 6"
+    if occupant is not None:
+        figure += f", occupant {occupant}"
     if axis == "x":
-        title, ylabel = "Fig 5 — Longitudinal: along the road", f"x, along the road ({length})"
+        title, ylabel = f"{figure} — Longitudinal: along the road", f"x, along the road ({length})"
     else:
-        title, ylabel = "Fig 6 — Lateral: across the road", f"y, to the left ({length})"
+        title, ylabel = f"{figure} — Lateral: across the road", f"y, to the left ({length})"
     spans = [Span(abs(b.start_roll_number), abs(b.end_roll_number)) for b in bands]
     return Chart(title, xlabel, ylabel, series, height=PLOT_HEIGHT, xrange=xr, spans=spans,
                  span_label="band: actual POR between the two POR curves",

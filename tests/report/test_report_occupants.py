@@ -46,6 +46,16 @@ def test_each_solution_of_the_second_occupant_has_its_views(two_text: str) -> No
     assert "Occupant 3L's point of rest" in two_text  # the first occupant's inputs named
 
 
+def test_the_second_occupant_has_its_own_point_of_rest_plots(two_text: str) -> None:
+    second = two_text.index("Occupant 2L: ejection solutions (Table 2)")
+    rest = two_text[second:]
+    assert "Fig 5, occupant 2L — Longitudinal: along the road" in rest
+    assert "Fig 6, occupant 2L — Lateral: across the road" in rest
+    assert "actual POR, x = 292.0 ft" in rest  # 2L's own point of rest
+    assert "actual POR, y = -15.5 ft" in rest
+    assert two_text.count("Fig 5 — Longitudinal: along the road") >= 1  # 3L's, as before
+
+
 def test_the_monte_carlo_names_the_occupant_it_draws(two_text: str) -> None:
     flowing = " ".join(two_text.split())
     assert "for the ejection of occupant 3L" in flowing
