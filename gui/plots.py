@@ -197,7 +197,6 @@ def _style_plot(widget: pg.PlotWidget, title: str) -> None:
         axis.setTextPen(pg.mkPen(INK))
         axis.enableAutoSIPrefix(False)
     item.showGrid(x=True, y=True, alpha=0.15)
-    item.setMenuEnabled(True)
     widget.setAntialiasing(True)
 
 
@@ -309,7 +308,8 @@ class PlotsPanel(QWidget):
         grid.setContentsMargins(0, 0, 0, 0)
         for i, name in enumerate(PLOT_NAMES):
             sides = ("left", "bottom", "right") if name == "yaw" else ("left", "bottom")
-            widget = pg.PlotWidget(axisItems=steady_axes(*sides))
+            # pyqtgraph's own menu is never built: the plot's menu is PlotMenu's.
+            widget = pg.PlotWidget(axisItems=steady_axes(*sides), enableMenu=False)
             _style_plot(widget, TITLES[name])
             widget.setMinimumSize(260, 180)
             self.plots[name] = widget

@@ -39,6 +39,7 @@ from otm.core.model.units import UnitSystem
 from .document import Document
 from .labels import SteadyLabel
 from .plot_items import PointLabels, Polyline, steady_axes
+from .plot_menu import PlotMenu
 from .scene_tools import TOOLS, SceneTools, SceneViewBox
 from .solutions_table import display_units
 from .trajectory import circle, vehicle_outline
@@ -94,9 +95,11 @@ class ScenePanel(QWidget):
         self.last_notes: list[str] = []
         self._pixmap_path: str | None = None
         self._label_unit = ""
-        self.plot = pg.PlotWidget(background="w", viewBox=SceneViewBox(),
-                                  axisItems=steady_axes())
+        self.plot = pg.PlotWidget(background="w", viewBox=SceneViewBox(enableMenu=False),
+                                  axisItems=steady_axes(), enableMenu=False)
         self.view: SceneViewBox = self.plot.getViewBox()
+        # The project's menu (copy, export, reset), not pyqtgraph's generic one.
+        self.menu = PlotMenu(self.plot, "scene", None, self.view.enableAutoRange)
         self.plot.setAspectLocked(True, ratio=1.0)
         self.plot.showGrid(x=True, y=True, alpha=0.12)
         for name in ("left", "bottom"):

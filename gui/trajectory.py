@@ -184,7 +184,8 @@ class TrajectoryPanel(QWidget):
     # Construction ------------------------------------------------------------
     @staticmethod
     def _plot() -> pg.PlotWidget:
-        plot = pg.PlotWidget(background="w", axisItems=steady_axes())
+        # pyqtgraph's own menu is never built: the view's menu is PlotMenu's.
+        plot = pg.PlotWidget(background="w", axisItems=steady_axes(), enableMenu=False)
         plot.setAspectLocked(True, ratio=1.0)
         plot.getViewBox().setDefaultPadding(0.06)  # room for the text labels at the edges
         plot.showGrid(x=True, y=True, alpha=0.15)

@@ -38,6 +38,7 @@ from otm.core.model.occupants import occupant_label
 from otm.core.model.units import UnitSystem
 
 from .document import Document
+from .plot_menu import PlotMenu
 from .selection import Selection
 from .solutions_table import display_units
 
@@ -149,6 +150,7 @@ class ResultsView(QWidget):
         self.selection = selection
         self._currency: tuple[Case | None, UncertaintyResult | None, bool] = (None, None, True)
         self._histogram_labels: list[pg.TextItem] = []
+        self._histogram_ranges: tuple[tuple[float, float], tuple[float, float]] | None = None
         self._nominal_lines: list[pg.InfiniteLine] = []
         self._build()
         self.show_nominal(document.result)
@@ -172,8 +174,11 @@ class ResultsView(QWidget):
             "kind) reports for the nominal case, against this model's solutions")
         self.baseline_label.setStyleSheet("QLabel { color: #505050; }")
 
-        self.histogram = pg.PlotWidget()
+        self.histogram = pg.PlotWidget(enableMenu=False)
         self.histogram.setBackground("w")
+        # The project's menu (copy, export, reset), not pyqtgraph's generic one.
+        self.histogram_menu = PlotMenu(self.histogram, "ejection_roll_numbers", None,
+                                       self._reset_histogram_view)
         self.histogram.setMinimumHeight(140)
         plot = self.histogram.getPlotItem()
         # Short enough for a narrow dock; the tooltip says what the lines are.
@@ -311,8 +316,19 @@ class ResultsView(QWidget):
             label.setPos(median, top)
             plot.addItem(label, ignoreBounds=True)
             self._histogram_labels.append(label)
-        plot.setYRange(0.0, float(share.max()) * 1.3, padding=0.0)  # room for the labels
-        plot.setXRange(float(edges[0]) - 0.1, float(edges[-1]) + 0.15, padding=0.0)
+        self._histogram_ranges = ((float(edges[0]) - 0.1, float(edges[-1]) + 0.15),
+                                  (0.0, float(share.max()) * 1.3))  # room for the labels
+        self._reset_histogram_view()
+
+    def _reset_histogram_view(self) -> None:
+        """The whole histogram and its labels in view (after a zoom: Reset View)."""
+        plot = self.histogram.getPlotItem()
+        if self._histogram_ranges is None:
+            plot.enableAutoRange()
+            return
+        (x0, x1), (y0, y1) = self._histogram_ranges
+        plot.setXRange(x0, x1, padding=0.0)
+        plot.setYRange(y0, y1, padding=0.0)
 
     def _fill_cluster_headers(self) -> None:
         system = self.system

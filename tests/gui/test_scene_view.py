@@ -357,3 +357,24 @@ def test_a_hidden_scene_catches_up_with_the_edits_when_shown(qtbot, window):
     window.centre.setCurrentWidget(panel)
     assert panel.cg_item.getData()[0][5] == pytest.approx(before + 3.0 * panel.per_metre,
                                                            rel=1e-3, abs=1e-6)
+
+
+def test_the_scene_has_the_project_menu_not_pyqtgraphs(qtbot, window, tmp_path):
+    from tests.gui.test_plots import _context_event
+
+    panel = window.scene
+    assert panel.view.menu is None  # pyqtgraph's generic menu is never built
+    assert not panel.plot.getPlotItem().menuEnabled()
+    texts = [a.text() for a in panel.menu.menu.actions() if not a.isSeparator()]
+    assert texts == ["&Copy Image", "Export &PNG…", "Export &SVG…", "&Reset View"]
+    with qtbot.waitSignal(panel.plot.customContextMenuRequested):
+        QApplication.sendEvent(panel.plot.viewport(), _context_event())
+    panel.menu.menu.hide()
+    panel.menu.export(tmp_path / "scene.png")
+    assert (tmp_path / "scene.png").read_bytes()[:4] == b"\x89PNG"
+    before = panel.view.viewRange()
+    panel.view.setRange(xRange=(0.0, 1.0), yRange=(0.0, 1.0), padding=0.0)
+    panel.menu.actions["reset"].trigger()
+    QApplication.processEvents()
+    assert panel.view.viewRange()[0][1] - panel.view.viewRange()[0][0] > 10.0
+    assert before[0][1] - before[0][0] > 10.0

@@ -144,3 +144,26 @@ def test_the_editor_offers_the_drag_factor_of_each_segment(qtbot, document):
     combo.setCurrentIndex(index)  # row 0's input becomes the segment's μ
     assert key in document.case.uncertainty
     assert editor.table.item(0, COLUMNS.index("Case value")).text() == "0.7"
+
+
+def test_the_histogram_has_the_project_menu_and_reset_shows_it_whole(qtbot, document,
+                                                                      mc_result):
+    from PySide6.QtWidgets import QApplication
+
+    from tests.gui.test_plots import _context_event
+
+    view = ResultsView(document)
+    qtbot.addWidget(view)
+    view.show_run(mc_result)
+    plot = view.histogram.getPlotItem()
+    assert plot.getViewBox().menu is None
+    texts = [a.text() for a in view.histogram_menu.menu.actions() if not a.isSeparator()]
+    assert texts == ["&Copy Image", "Export &PNG…", "Export &SVG…", "&Reset View"]
+    with qtbot.waitSignal(view.histogram.customContextMenuRequested):
+        QApplication.sendEvent(view.histogram.viewport(), _context_event())
+    view.histogram_menu.menu.hide()
+    whole = plot.getViewBox().viewRange()
+    plot.setXRange(1.9, 2.0, padding=0.0)
+    view.histogram_menu.actions["reset"].trigger()
+    (x0, x1), (y0, y1) = plot.getViewBox().viewRange()
+    assert [x0, x1, y0, y1] == pytest.approx([*whole[0], *whole[1]])
