@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
-from PySide6.QtCore import QCoreApplication, Qt
+from PySide6.QtCore import QCoreApplication, Qt, QTimer
 from PySide6.QtGui import QGuiApplication, QIcon
 from PySide6.QtWidgets import QApplication
 
@@ -48,4 +49,30 @@ def run_app(path: str | None = None) -> int:
     window = MainWindow()
     window.show()
     show_soon(window, Path(path) if path else None)
+    if os.environ.get(QUIT_WHEN_SHOWN) == "1":
+        _quit_when_shown(app, window)
     return app.exec()
+
+
+QUIT_WHEN_SHOWN = "OTM_QUIT_WHEN_SHOWN"
+"""With this variable set to 1 the program quits as soon as its window shows a
+solved case, saying so on stdout: a check that a built program starts
+(installer/README.md), however long the machine takes."""
+
+
+def _quit_when_shown(app: QApplication, window: object) -> None:
+    from otm.gui.main_window import MainWindow
+
+    assert isinstance(window, MainWindow)
+    document = window.document
+    said: list[bool] = []
+
+    def check(*_: object) -> None:
+        result = document.result
+        if not said and result is not None and result.case is document.case:
+            said.append(True)
+            print("otm: the window shows the solved case", flush=True)
+            QTimer.singleShot(0, app.quit)  # after the views have taken the result
+
+    document.result_changed.connect(check)
+    QTimer.singleShot(0, check)  # the result may be there already

@@ -19,7 +19,6 @@ import shutil
 import subprocess
 import sys
 import tarfile
-import time
 from importlib.metadata import version
 from pathlib import Path
 from typing import Any
@@ -49,11 +48,9 @@ def _newest_source() -> float:
 def bundle() -> Path:
     """dist/otm/, built now unless it is newer than the sources."""
     if not (EXE.is_file() and EXE.stat().st_mtime > _newest_source()):
-        start = time.monotonic()
         proc = subprocess.run([sys.executable, str(ROOT / "installer" / "build.py")], cwd=ROOT,
                               capture_output=True, text=True, timeout=1800)
         assert proc.returncode == 0, f"build.py failed:\n{proc.stdout}\n{proc.stderr}"
-        print(f"built the bundle in {time.monotonic() - start:.0f} s")
     assert EXE.is_file()
     return BUNDLE
 
@@ -158,19 +155,14 @@ def test_a_user_error_is_a_message_not_a_traceback(bundle, clean_env, tmp_path):
 
 
 def test_gui_starts_without_errors(bundle, clean_env, tmp_path):
-    proc = subprocess.Popen([str(EXE)], env=clean_env, cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    try:
-        time.sleep(4)
-        still_running = proc.poll() is None
-    finally:
-        proc.terminate()
-        try:
-            _, stderr = proc.communicate(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            _, stderr = proc.communicate()
-    assert still_running, f"the GUI exited early with {proc.returncode}:\n{stderr}"
+    """The window opens and shows the solved example, then quits (it is told to);
+    however slow the machine, the test waits for it to say so."""
+    env = {**clean_env, "OTM_QUIT_WHEN_SHOWN": "1"}
+    proc = subprocess.run([str(EXE)], env=env, cwd=tmp_path, capture_output=True, text=True,
+                          timeout=900)  # a hang, not a slow start, fails here
+    stderr = proc.stderr
+    assert proc.returncode == 0, f"the GUI exited with {proc.returncode}:\n{stderr}"
+    assert "the window shows the solved case" in proc.stdout
     lines = [line for line in stderr.splitlines()
              if line.strip() and not any(h in line for h in HARMLESS)]
     assert not lines, "\n".join(lines)
