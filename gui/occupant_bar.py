@@ -80,7 +80,7 @@ class OccupantBar(QWidget):
         self._timer.setSingleShot(True)
         self._timer.setInterval(SUMMARY_DELAY_MS)
         self._timer.timeout.connect(self.update_summary)
-        self._summarised: tuple[Case, int] | None = None
+        self._summarised: Case | None = None
 
         self.combo.currentIndexChanged.connect(self._on_combo_changed)
         self.name_edit.returnPressed.connect(self.rename)
@@ -153,10 +153,10 @@ class OccupantBar(QWidget):
     def update_summary(self) -> None:
         """One line per occupant: its solutions' roll numbers and times, or its problem."""
         whole = self.document.whole_case
-        key = (whole, self.document.occupant)
-        if self._summarised == key and (self.summary.full_text() or not whole.others):
+        # The line is the same whichever occupant is shown: choosing another solves nothing.
+        if self._summarised == whole and (self.summary.full_text() or not whole.others):
             return
-        self._summarised = key
+        self._summarised = whole
         self.summary.setVisible(bool(whole.others))
         if not whole.others:
             self.summary.set_full_text("")

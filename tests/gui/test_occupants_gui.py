@@ -206,3 +206,21 @@ def test_a_kept_run_is_current_for_the_occupant_it_was_made_on(window, qtbot, tm
     assert window.document.kept_run is not None
     choose(qtbot, window, 1)
     assert not panel.out_of_date
+
+
+def test_choosing_another_occupant_solves_nothing_more_for_the_summary(qtbot, window,
+                                                                       monkeypatch):
+    """Every occupant's line is the same whichever is shown: only an edit of the
+    case solves the others again."""
+    import otm.gui.occupant_bar as occupant_bar
+
+    bar = window.occupants
+    bar.update_summary()
+    line = bar.summary.full_text()
+    calls: list[object] = []
+    real = occupant_bar.solve
+    monkeypatch.setattr(occupant_bar, "solve", lambda case: calls.append(case) or real(case))
+    choose(qtbot, window, 1)
+    bar.update_summary()
+    assert calls == []
+    assert bar.summary.full_text() == line
