@@ -292,7 +292,8 @@ def validate(case: Case) -> list[Problem]:
     need("vehicle.length", v.length, positive=True, quantity="length")
     need("vehicle.width", v.width, positive=True, quantity="length")
     if v.known_trip_speed is not None:
-        need("vehicle.known_trip_speed", v.known_trip_speed, positive=True, quantity="speed")
+        need("vehicle.known_trip_speed", v.known_trip_speed, positive=True,
+             quantity="road_speed")
     if not isinstance(v.scale_roll_rate, bool):
         problems.append(Problem("vehicle.scale_roll_rate", "must be true or false"))
     if v.path_model not in PATH_MODELS:
@@ -451,7 +452,8 @@ def _validate_roll(case: Case, problems: list[Problem], shown: UnitSystem) -> No
         problems.append(Problem(
             f"template {i}, {lead_name}",
             f"is only {_show(shown, float(fig.spacing[i]), 'length')} from template {i - 1}; "
-            f"templates must be at least {_show(shown, limits.MIN_TEMPLATE_SPACING, 'length')} "
+            f"templates must be at least "
+            f"{_show_limit(shown, limits.MIN_TEMPLATE_SPACING, 'length', up=True)} "
             "apart", i, lead_name))
     if close.size:
         return
@@ -460,7 +462,7 @@ def _validate_roll(case: Case, problems: list[Problem], shown: UnitSystem) -> No
         problems.append(Problem(
             "templates", "the roll distance (the sum of Δs) is "
             f"{_show(shown, distance, 'length')}; it must be at most "
-            f"{_show(shown, limits.MAX_ROLL_DISTANCE, 'length')}"))
+            f"{_show_limit(shown, limits.MAX_ROLL_DISTANCE, 'length', up=False)}"))
         return
     if duration > limits.MAX_ROLL_TIME:
         source = "Eq 3, from the drag factor and the " if all(
@@ -475,13 +477,25 @@ def _beyond(shown: UnitSystem, limit: limits.Limit, value: float, quantity: Quan
     """The message for a value beyond its hard limit, in the case's units."""
     is_ = _show(shown, value, quantity)
     if limit.least is not None and value < limit.least:
-        return (f"must be at least {_show(shown, limit.least, quantity)} (is {is_}); "
-                "that is beyond any rollover")
+        return (f"must be at least {_show_limit(shown, limit.least, quantity, up=True)} "
+                f"(is {is_}); that is beyond any rollover")
+    largest = _show_limit(shown, limit.largest, quantity, up=False)
     if not limit.signed:
-        return (f"must be at most {_show(shown, limit.largest, quantity)} (is {is_}); "
-                "that is beyond any rollover")
-    return (f"must lie between -{_show(shown, limit.largest, quantity)} and "
-            f"{_show(shown, limit.largest, quantity)} (is {is_}); that is beyond any rollover")
+        return f"must be at most {largest} (is {is_}); that is beyond any rollover"
+    return f"must lie between -{largest} and {largest} (is {is_}); that is beyond any rollover"
+
+
+def _show_limit(system: UnitSystem, value: float, quantity: Quantity, up: bool) -> str:
+    """A hard limit ``value`` [SI] in the case's units to 3 significant figures,
+    rounded into the allowed range (``up`` for a least value), so that the
+    number shown is itself accepted (2 km shows as 6,560 ft, not 6561.68 ft)."""
+    label = system.label(quantity)
+    number = system.from_si(value, quantity)
+    if number != 0.0:
+        step = 10.0 ** (math.floor(math.log10(abs(number))) - 2)
+        rounded = (math.ceil if up else math.floor)(round(number / step, 9)) * step
+        number = float(f"{rounded:.3g}")
+    return f"{number:,g} {label}".rstrip()
 
 
 def check(case: Case) -> Case:

@@ -15,6 +15,7 @@ from otm.core import CaseError, solve
 from otm.core.analysis.uncertainty import draw_cases
 from otm.core.files.casefile import case_from_dict, read_example
 from otm.core.model import limits
+from otm.core.model.units import unit_system
 from otm.resources import EXAMPLE, resource
 
 BASE: dict[str, Any] = json.loads(resource(EXAMPLE).read_text(encoding="utf-8"))
@@ -41,22 +42,24 @@ def scale(key: str, factor: float) -> Callable[[dict[str, Any]], None]:
 
 
 @pytest.mark.parametrize(("change", "expected"), [
-    (lambda d: d["templates"][3].update(ds=1e9), "template 3, ds: must be at most 6561.68 ft"),
+    (lambda d: d["templates"][3].update(ds=1e9), "template 3, ds: must be at most 6,560 ft "),
     (lambda d: d["templates"][3].update(ds=1e308), "template 3, ds: must be at most"),
     (lambda d: d["vehicle"].update(drag_factor=1e308), "vehicle.drag_factor: must be at most 5 "),
     (lambda d: d["vehicle"].update(drag_factor=1e-300),
      "vehicle.drag_factor: must be at least 0.01 "),
-    (lambda d: d["vehicle"].update(length=1e308), "vehicle.length: must be at most 164.042 ft"),
+    (lambda d: d["vehicle"].update(length=1e308), "vehicle.length: must be at most 164 ft "),
     (lambda d: d["vehicle"].update(cg_height=1e6), "vehicle.cg_height: must be at most"),
     (lambda d: d["vehicle"].update(initial_roll_rate=-1e9),
-     "vehicle.initial_roll_rate: must lie between -36000 deg/s and 36000 deg/s"),
+     "vehicle.initial_roll_rate: must lie between -36,000 deg/s and 36,000 deg/s"),
     (lambda d: d["occupant"].update(phi=1e300), "occupant.phi: must lie between"),
     (lambda d: d["occupant"].update(gamma=1e5), "occupant.gamma: must be at most"),
     (lambda d: d["slide"].update(mu_min=1e-9), "slide.mu_min: must be at least 0.01"),
-    (lambda d: d["rest"].update(x=-1e12), "rest.x: must lie between -32808.4 ft and 32808.4 ft"),
-    (lambda d: d["rest"].update(tolerance=1e9), "rest.tolerance: must be at most 328.084 ft"),
+    (lambda d: d["rest"].update(x=-1e12), "rest.x: must lie between -32,800 ft and 32,800 ft"),
+    (lambda d: d["rest"].update(tolerance=1e9), "rest.tolerance: must be at most 328 ft "),
     (scale("roll", 1e6), "template 1, roll: must lie between -100 roll # and 100 roll #"),
-    (scale("yaw", 1e6), "template 1, yaw: must lie between -36000 deg and 36000 deg"),
+    (scale("yaw", 1e6), "template 1, yaw: must lie between -36,000 deg and 36,000 deg"),
+    (lambda d: d["vehicle"].update(known_trip_speed=-10.0),
+     "vehicle.known_trip_speed: must be greater than 0 (is -6.81818 mph)"),
 ])
 def test_what_no_rollover_can_be_is_refused_naming_field_and_limit(
         change: Callable[[dict[str, Any]], object], expected: str) -> None:
@@ -73,7 +76,7 @@ def test_roll_distance_and_time_are_bounded() -> None:
     # Each Δs within its own limit, their sum not.
     far = refused(scale("ds", 25.0))
     assert any(p.startswith("templates: the roll distance (the sum of Δs) is 7737")
-               and "at most 6561.68 ft" in p for p in far), far
+               and "at most 6,560 ft" in p for p in far), far
     # 20 × the paper's roll distance at μ = 0.01 takes 196.2 s.
     slow = refused(lambda d: (scale("ds", 20.0)(d), d["vehicle"].update(drag_factor=0.01)))
     assert slow == ["templates: the roll takes 196.2 s (Eq 3, from the drag factor and the roll "
@@ -83,7 +86,7 @@ def test_roll_distance_and_time_are_bounded() -> None:
 def test_templates_closer_than_a_millimetre_are_refused() -> None:
     problems = refused(lambda d: d["templates"][4].update(ds=1e-300, y=d["templates"][3]["y"]))
     assert problems == ["template 4, ds: is only 1e-300 ft from template 3; templates must be "
-                        "at least 0.00328084 ft apart"]
+                        "at least 0.00329 ft apart"]
 
 
 def test_too_many_templates_are_refused_once() -> None:
@@ -118,3 +121,19 @@ def test_monte_carlo_draws_beyond_the_limits_are_drawn_again() -> None:
     batch, replaced = draw_cases(case, 400, 3, block)
     assert replaced > 0
     assert np.all(batch.drag_factor >= limits.MIN_DRAG_FACTOR)
+
+
+@pytest.mark.parametrize("units", ["us", "si"])
+def test_a_limit_shown_rounded_is_itself_accepted(units: str) -> None:
+    """The limit a message shows (3 significant figures, in the case's units)
+    lies inside the limit: typed back, it is accepted."""
+    system = unit_system(units)
+    data = changed(lambda d: d["templates"][3].update(ds=1e9))
+    data["units"] = units
+    with pytest.raises(CaseError) as info:
+        case_from_dict(data, "hostile.otm")
+    message = str(info.value.problems[0])
+    shown = message.split("must be at most ")[1].split(" ")[0]
+    typed = float(shown.replace(",", ""))
+    assert system.to_si(typed, "length") <= limits.MAX_ROLL_DISTANCE
+    assert system.to_si(typed, "length") > 0.99 * limits.MAX_ROLL_DISTANCE
