@@ -32,6 +32,7 @@ from otm.core import (
 )
 from otm.core.analysis.plausibility import check
 from otm.core.files.casefile import read_example
+from otm.core.files.version import program_version
 from otm.core.model.occupants import for_occupant, occupant_label, solve_occupants
 from otm.resources import EXAMPLES
 
@@ -118,16 +119,6 @@ def read_any(path: str) -> tuple[CaseDocument, list[str]]:
     if suffix in WORKBOOK_SUFFIXES and suffix != ".xlsx":
         return read_workbook_document(path)
     return read_document(path)
-
-
-def program_version() -> str:
-    """The installed package's version (``otm --version``)."""
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("otm")
-    except PackageNotFoundError:
-        return "unknown"
 
 
 def check_output(arg: str, option: str, suffixes: Sequence[str]) -> Path:

@@ -9,7 +9,6 @@ Dock and window geometry are remembered between sessions (QSettings).
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from PySide6.QtCore import QByteArray, QMimeData, QSettings, Qt, QTimer
@@ -42,6 +41,7 @@ from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.files.casefile import read_document_for_editing, read_example
 from otm.core.files.tables import format_number
 from otm.core.files.text import known_speed_note
+from otm.core.files.version import program_version
 from otm.core.model.edit import new_case
 from otm.core.model.scene import Scene
 from otm.core.model.units import Quantity, unit_system
@@ -71,14 +71,6 @@ OPENABLE = (".otm", ".xlsx", ".ods", ".xls")  # the last two: to say "save it as
 RECENT_MAX = 8
 PAPER = ("C. B. Hovey, M. L. Kaplan, R. L. Piziali: Occupant Trajectory Model using "
          "Case-Specific Accident Reconstruction Data for Vehicle Position, Roll, and Yaw")
-
-
-def app_version() -> str:
-    """The installed package's version."""
-    try:
-        return version("otm")
-    except PackageNotFoundError:
-        return "development"
 
 
 class MainWindow(QMainWindow):
@@ -772,7 +764,7 @@ class MainWindow(QMainWindow):
     def show_about(self) -> None:
         QMessageBox.about(
             self, "About OTM",
-            f"<h3>OTM — Occupant Trajectory Model</h3><p>Version {app_version()}</p>"
+            f"<h3>OTM — Occupant Trajectory Model</h3><p>Version {program_version()}</p>"
             "<p>When, how fast and how far an occupant was ejected in a vehicle rollover.</p>"
             f"<p>The model: {PAPER}. Piziali and Associates, Inc.</p>")
 

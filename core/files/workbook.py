@@ -40,6 +40,7 @@ colleague's Table 1); :mod:`otm.core.files.workbook_run` holds the kept run's sh
 
 from __future__ import annotations
 
+from .version import program_version
 from .workbook_layout import (
     HEADER_ROW,
     HEADER_SCAN_ROWS,
@@ -53,7 +54,6 @@ from .workbook_layout import (
     case_items,
     input_format,
     number_format,
-    program_version,
 )
 from .workbook_open import (
     MAX_CELL_STYLES,

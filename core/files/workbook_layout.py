@@ -8,7 +8,6 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass
-from importlib.metadata import PackageNotFoundError, version
 from typing import Literal
 
 from ..model.case import PATH_INPUTS, Case
@@ -38,14 +37,6 @@ SHEET_ROWS = MAX_ROWS + HEADER_SCAN_ROWS + 40
 a header in the first :data:`HEADER_SCAN_ROWS` rows, and a Σ row and notes below."""
 
 _SECTIONS = ("vehicle", "occupant", "slide", "rest")
-
-
-def program_version() -> str:
-    """The installed version of OTM, or ``"development"`` from a bare source tree."""
-    try:
-        return version("otm")
-    except PackageNotFoundError:
-        return "development"
 
 
 def number_format(decimals: int) -> str:

@@ -32,6 +32,7 @@ from ..model.units import UNIT_NAMES, Quantity, unit_system
 from .case_json import write_atomic
 from .tables import SOLUTION_COLUMNS, Column, solution_rows, table1_sums, template_columns
 from .text import direction_name
+from .version import program_version
 from .workbook_layout import (
     HEADER_ROW,
     MAX_ROWS,
@@ -46,7 +47,6 @@ from .workbook_layout import (
     input_format,
     number_format,
     occupant_key,
-    program_version,
 )
 from .workbook_run import (
     SHEET_RUN,

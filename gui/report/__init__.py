@@ -27,6 +27,8 @@ preview).
 
 from __future__ import annotations
 
+from otm.core.files.version import program_version
+
 from ..paper import PAPERS, default_paper
 from .output import (
     ReportPreviewDialog,
@@ -37,7 +39,7 @@ from .output import (
     write_pdf,
 )
 from .sections import Report
-from .typeset import BODY, MARGIN, fonts, page_layout, parse_runs, program_version, wrap
+from .typeset import BODY, MARGIN, fonts, page_layout, parse_runs, wrap
 
 __all__ = [
     "BODY", "MARGIN", "PAPERS", "Report", "ReportPreviewDialog", "default_paper", "fonts",

@@ -34,6 +34,7 @@ from otm.core.files.tables import (
     template_columns,
 )
 from otm.core.files.text import direction_name, known_speed_sentence, segments_sentence
+from otm.core.files.version import program_version
 from otm.core.model.occupants import for_occupant, occupant_count, occupant_label
 from otm.core.model.result import Ejection, Minimum
 from otm.core.model.scene import Scene
@@ -76,7 +77,6 @@ from .typeset import (
     page_layout,
     paginate,
     parse_runs,
-    program_version,
     wrap,
 )
 

@@ -11,7 +11,6 @@ import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
-from importlib.metadata import PackageNotFoundError, version
 from typing import Any, Final, Literal
 
 import numpy as np
@@ -61,14 +60,6 @@ SHORT_TABLE_ROWS: Final = 20
 
 
 # Program and application ------------------------------------------------------
-def program_version() -> str:
-    """The installed ``otm`` package's version, or "development"."""
-    try:
-        return version("otm")
-    except PackageNotFoundError:
-        return "development"
-
-
 _APP: list[QApplication] = []
 
 

@@ -35,7 +35,7 @@ def test_version(capsys: pytest.CaptureFixture[str]) -> None:
     status, out, _ = run(capsys, "--version")
     assert status == 0
     assert out.startswith("otm ")
-    assert out.split()[1][0].isdigit() or out.split()[1] == "unknown"
+    assert out.split()[1][0].isdigit() or out.split()[1] == "development"
 
 
 @pytest.mark.parametrize("args", [["--example"], []])
