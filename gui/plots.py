@@ -38,6 +38,7 @@ from otm.core.model.units import Quantity, UnitSystem, unit_system
 
 from .document import Document
 from .labels import ElidedLabel
+from .legend import Legend
 from .lineset import LineSet
 from .pgutil import RangeFrame, cache_plot_furniture, set_data, settle, span
 from .plot_items import Markers, steady_axes
@@ -255,7 +256,7 @@ class PlotsPanel(QWidget):
         self._line_traces: dict[str, tuple[Trace, ...]] = {}
         self._line_of: dict[tuple[str, str], tuple[str, int]] = {}
         self.cursors: dict[str, pg.InfiniteLine] = {}
-        self.legends: dict[str, pg.LegendItem] = {}
+        self.legends: dict[str, Legend] = {}
         self.solution_markers: dict[str, pg.ScatterPlotItem] = {}
         self.candidate_markers: dict[str, pg.ScatterPlotItem] = {}
         self.uncertainty_bands: dict[str, list[pg.LinearRegionItem]] = {
@@ -389,14 +390,11 @@ class PlotsPanel(QWidget):
         item.addItem(self.baseline_markers, ignoreBounds=True)
         self.legends["longitudinal"].removeItem(self.baseline_markers)  # listed while shown
 
-    def _add_legend(self, name: str) -> pg.LegendItem:
+    def _add_legend(self, name: str) -> Legend:
         """A legend under the plot's x axis, in two rows, so it never hides data."""
         item = self.plots[name].getPlotItem()
-        legend = pg.LegendItem(offset=None, labelTextSize="8pt", labelTextColor=INK,
-                               colCount=LEGEND_COLUMNS[name], verSpacing=-8, horSpacing=4,
-                               frame=False)
-        legend.setSizePolicy(QSizePolicy.Policy.Fixed, QSizePolicy.Policy.Fixed)
-        legend.layout.setContentsMargins(0, 2, 0, 0)
+        legend = Legend(columns=LEGEND_COLUMNS[name], text_size=8.0, text_color=INK,
+                        column_gap=10.0, margin=1.0)
         item.layout.addItem(legend, 4, 1, alignment=Qt.AlignmentFlag.AlignHCenter)
         item.legend = legend  # PlotItem.addItem lists named items in ``legend``
         return legend
@@ -581,13 +579,13 @@ class PlotsPanel(QWidget):
         text = UNCERTAINTY_LABEL + (" (out of date)" if out_of_date else "")
         for name in BAND_PLOTS:
             legend, sample = self.legends[name], self.uncertainty_legend_samples[name]
-            listed = legend.getLabel(sample) is not None
-            if result is None and listed:
+            entry = legend.getLabel(sample)
+            if result is None and entry is not None:
                 legend.removeItem(sample)
-            elif result is not None and not listed:
+            elif result is not None and entry is None:
                 legend.addItem(sample, text)
-            elif result is not None:
-                legend.getLabel(sample).setText(text)
+            elif entry is not None:
+                entry.setText(text)
 
     def _place_uncertainty_labels(self) -> None:
         """Keep the clusters' labels at the top of their plots (staggered in
@@ -698,8 +696,8 @@ class PlotsPanel(QWidget):
             drawn[name].append(marks)
         kappa_text = f"roll rate, interpolated × κ = {result.vehicle.roll_rate_scale:.4f}"
         kappa_label = self.legends["roll_rate"].getLabel(self.legend_samples["roll_rate"])
-        if kappa_label.text != kappa_text:  # a new text lays the legend out again
-            kappa_label.setText(kappa_text)
+        if kappa_label is not None:
+            kappa_label.setText(kappa_text)  # lays the legend out again only if it differs
 
         length = system.factor("length")
         end = float(np.nanmax(x)) if x.size else 1.0
@@ -940,9 +938,7 @@ class PlotsPanel(QWidget):
         legend = self.legends[name]
         if not legend.items:
             return
-        # The text's own width: the label's item is sized only once laid out.
-        cell = max(sample.boundingRect().width() + label.item.boundingRect().width()
-                   for sample, label in legend.items) + 12.0
+        cell = legend.cell_width() + legend.column_gap
         room = self.plots[name].width() - 70.0  # the left axis and the margins
         columns = max(1, min(len(legend.items), int(room // max(cell, 1.0))))
         if columns != legend.columnCount:

@@ -38,6 +38,7 @@ from otm.core.model.units import UnitSystem
 
 from .document import Document
 from .labels import SteadyLabel
+from .legend import add_legend
 from .plot_items import PointLabels, Polyline, steady_axes
 from .plot_menu import PlotMenu
 from .scene_tools import TOOLS, SceneTools, SceneViewBox
@@ -197,10 +198,7 @@ class ScenePanel(QWidget):
         for item in (self.points_item, self.point_labels, self.cg_item, self.handles_item,
                      self.trip_item, self.rest_item, self.marks_item, self.template_labels):
             view.addItem(item)
-        self.legend = self.plot.addLegend(offset=(6, -6), brush=(255, 255, 255, 225),
-                                          pen=(200, 200, 200), labelTextColor=(40, 40, 40),
-                                          labelTextSize="7pt", colCount=3, verSpacing=-6,
-                                          horSpacing=8)
+        self.legend = add_legend(self.plot.getPlotItem(), columns=3)
         for item, name in ((self.outlines_item, "templates"),
                            (self.rest_outline_item, "vehicle at rest"),
                            (self.path_item, "vehicle path (model)"),

@@ -32,6 +32,7 @@ from otm.core.model.units import UnitSystem
 
 from .document import Document
 from .labels import SteadyLabel
+from .legend import add_legend
 from .pgutil import RangeFrame, Span, cache_plot_furniture, set_data, settle, span
 from .plot_items import Markers, PointLabels, Polyline, steady_axes
 from .plot_menu import PlotMenu
@@ -202,10 +203,7 @@ class TrajectoryPanel(QWidget):
     def _build_top_items(self) -> None:
         top = self.top
         top.getViewBox().setDefaultPadding(0.1)  # the point numbers stand above the points
-        self.legend = top.addLegend(offset=(6, -6), brush=(255, 255, 255, 225),
-                                    pen=(200, 200, 200), labelTextColor=(40, 40, 40),
-                                    labelTextSize="7pt", colCount=2, verSpacing=-6,
-                                    horSpacing=8)
+        self.legend = add_legend(top.getPlotItem(), columns=2)
         self.path_item = _curve(top, [], [], pen=_pen((150, 150, 150), 1.0),
                                   name="vehicle path (model)")
         self.templates_item = _curve(top, [], [], pen=None, symbol="o", symbolSize=4,

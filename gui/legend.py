@@ -1,0 +1,213 @@
+"""A plot's legend drawn by one item: a sample of each entry's line or marker
+and its name, in rows of a set number of columns.
+
+It shows what pyqtgraph's ``LegendItem`` shows, but each of that item's
+entries is two graphics widgets, one of them a rich-text document laid out
+on every change; the window has some thirty entries, and building them cost
+the window's start about 40 ms. :class:`Legend` keeps the part of
+``LegendItem``'s interface that PlotItem and the views use (``addItem``,
+``removeItem``, ``getLabel``, ``items``, ``setColumnCount``, ``columnCount``),
+so that a PlotItem whose ``legend`` it is lists its named items in it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pyqtgraph as pg
+from pyqtgraph.graphicsItems.ScatterPlotItem import drawSymbol
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QFont, QFontMetricsF, QPainter
+from PySide6.QtWidgets import QGraphicsItem, QSizePolicy, QStyleOptionGraphicsItem, QWidget
+
+SAMPLE_WIDTH = 20.0
+"""Width [px] of an entry's sample: a line across it, a marker at its middle."""
+
+SAMPLE_GAP = 6.0
+"""Room [px] between an entry's sample and its name."""
+
+
+class LegendEntry:
+    """One entry: the plot item it stands for and the text beside its sample."""
+
+    def __init__(self, legend: Legend, item: Any, text: str) -> None:
+        self.legend = legend
+        self.item = item
+        self.text = text
+
+    def setText(self, text: str) -> None:  # noqa: N802 (LabelItem's name)
+        """Show ``text`` instead (the legend lays itself out again)."""
+        if text != self.text:
+            self.text = text
+            self.legend.lay_out()
+
+    def width(self) -> float:
+        """Width [px] of the sample and the text."""
+        return SAMPLE_WIDTH + SAMPLE_GAP + self.legend.metrics.horizontalAdvance(self.text)
+
+
+class Legend(pg.GraphicsWidgetAnchor, pg.GraphicsWidget):
+    """Entries in rows of ``columns``, text of ``text_size`` points in ``text_color``.
+
+    offset : with a parent item, the legend's corner's offset [px] from the
+        parent's same corner (negative: from the right or bottom), as
+        ``PlotItem.addLegend`` places it; it can then be dragged. None for a
+        legend in a layout.
+    pen, brush : its frame and background (None: none).
+    row_gap : room [px] added between rows (negative: rows closer).
+    column_gap : room [px] between columns.
+    """
+
+    def __init__(self, columns: int = 1, text_size: float = 8.0,
+                 text_color: Any = (40, 40, 40), offset: tuple[float, float] | None = None,
+                 pen: Any = None, brush: Any = None, row_gap: float = 0.0,
+                 column_gap: float = 8.0, margin: float = 0.0) -> None:
+        pg.GraphicsWidget.__init__(self)
+        pg.GraphicsWidgetAnchor.__init__(self)
+        self.setSizePolicy(QSizePolicy.Policy.Fixed, QSizePolicy.Policy.Fixed)
+        self.items: list[tuple[Any, LegendEntry]] = []
+        self.columnCount = max(1, columns)
+        self.offset = offset
+        self.font = QFont()
+        self.font.setPointSizeF(text_size)
+        self.metrics = QFontMetricsF(self.font)
+        self.text_color = pg.mkColor(text_color)
+        self.pen = pg.mkPen(pen) if pen is not None else None
+        self.brush = pg.mkBrush(brush) if brush is not None else None
+        self.row_height = max(self.metrics.height(), 12.0) + row_gap
+        self.column_gap = column_gap
+        self.margin = margin
+        self._cells: list[tuple[QPointF, LegendEntry]] = []
+        self.lay_out()
+
+    # PlotItem's and LegendItem's interface ------------------------------------
+    def addItem(self, item: Any, name: str) -> None:  # noqa: N802 (pyqtgraph's name)
+        """List ``item`` (a curve, markers or line with ``opts``) as ``name``."""
+        self.items.append((item, LegendEntry(self, item, name)))
+        self.lay_out()
+
+    def removeItem(self, item: Any) -> None:  # noqa: N802 (pyqtgraph's name)
+        """Take ``item`` (or the entry named ``item``) off the legend."""
+        for pair in self.items:
+            if pair[0] is item or pair[1].text == item:
+                self.items.remove(pair)
+                self.lay_out()
+                return
+
+    def getLabel(self, item: Any) -> LegendEntry | None:  # noqa: N802 (pyqtgraph's name)
+        """The entry of ``item``, or None where it is not listed."""
+        return next((entry for listed, entry in self.items if listed is item), None)
+
+    def clear(self) -> None:
+        """No entries."""
+        self.items = []
+        self.lay_out()
+
+    def setColumnCount(self, columns: int) -> None:  # noqa: N802 (pyqtgraph's name)
+        """Lay the entries out in rows of ``columns``."""
+        if max(1, columns) != self.columnCount:
+            self.columnCount = max(1, columns)
+            self.lay_out()
+
+    def setParentItem(self, parent: QGraphicsItem) -> None:  # noqa: N802 (Qt's name)
+        """Put the legend on ``parent``, anchored at ``offset`` from its corner."""
+        super().setParentItem(parent)
+        if self.offset is not None:
+            dx, dy = self.offset
+            corner = (1 if dx <= 0 else 0, 1 if dy <= 0 else 0)
+            self.anchor(itemPos=corner, parentPos=corner, offset=self.offset)
+
+    # Layout and painting ---------------------------------------------------------
+    def cell_width(self) -> float:
+        """Width [px] of the widest entry."""
+        return max((entry.width() for _, entry in self.items), default=0.0)
+
+    def lay_out(self) -> None:
+        """Place the entries row by row, each column as wide as its widest
+        entry, and take the size that holds them."""
+        entries = [entry for _, entry in self.items]
+        columns = min(self.columnCount, max(1, len(entries)))
+        widths = [0.0] * columns
+        for i, entry in enumerate(entries):
+            widths[i % columns] = max(widths[i % columns], entry.width())
+        lefts = [self.margin]
+        for width in widths[:-1]:
+            lefts.append(lefts[-1] + width + self.column_gap)
+        self._cells = [(QPointF(lefts[i % columns], self.margin + (i // columns) * self.row_height),
+                        entry) for i, entry in enumerate(entries)]
+        rows = -(-len(entries) // columns)
+        width = height = 0.0
+        if entries:
+            width = sum(widths) + self.column_gap * (columns - 1) + 2 * self.margin
+            height = rows * self.row_height + 2 * self.margin
+        for setter in (self.setMinimumSize, self.setMaximumSize, self.setPreferredSize):
+            setter(width, height)
+        self.resize(width, height)
+        self.updateGeometry()
+        self.update()
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
+        return QRectF(0.0, 0.0, self.size().width(), self.size().height())
+
+    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
+              widget: QWidget | None = None) -> None:
+        if not self._cells:
+            return
+        if self.pen is not None or self.brush is not None:
+            painter.setPen(self.pen if self.pen is not None else Qt.PenStyle.NoPen)
+            painter.setBrush(self.brush if self.brush is not None else Qt.BrushStyle.NoBrush)
+            painter.drawRect(self.boundingRect())
+        painter.setFont(self.font)
+        ascent = self.metrics.ascent()
+        text_top = (self.row_height - self.metrics.height()) / 2.0
+        for at, entry in self._cells:
+            middle = at.y() + self.row_height / 2.0
+            painter.save()
+            painter.translate(at.x(), middle)
+            _draw_sample(painter, entry.item)
+            painter.restore()
+            painter.setPen(self.text_color)
+            painter.drawText(QPointF(at.x() + SAMPLE_WIDTH + SAMPLE_GAP,
+                                     at.y() + text_top + ascent), entry.text)
+
+    # Dragging an anchored legend, as pyqtgraph's can be -------------------------------
+    def hoverEvent(self, event: Any) -> None:  # noqa: N802 (pyqtgraph's name)
+        if self.offset is not None:
+            event.acceptDrags(Qt.MouseButton.LeftButton)
+
+    def mouseDragEvent(self, event: Any) -> None:  # noqa: N802 (pyqtgraph's name)
+        if self.offset is not None and event.button() == Qt.MouseButton.LeftButton:
+            event.accept()
+            self.autoAnchor(self.pos() + (event.pos() - event.lastPos()))
+
+
+def _draw_sample(painter: QPainter, item: Any) -> None:
+    """``item``'s sample, as pyqtgraph's legend draws it, about the point
+    (SAMPLE_WIDTH / 2, 0): its line across, its marker at the middle; a hidden
+    item's sample is left out."""
+    if not item.isVisible():
+        return
+    opts = item.opts
+    if opts.get("antialias"):
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    if not isinstance(item, pg.ScatterPlotItem):
+        pen = pg.mkPen(opts.get("pen"))
+        if pen.style() != Qt.PenStyle.NoPen:
+            painter.setPen(pen)
+            painter.drawLine(QPointF(0.0, 1.0), QPointF(SAMPLE_WIDTH, 1.0))
+    symbol = opts.get("symbol")
+    if symbol is not None:
+        if isinstance(item, pg.PlotDataItem):
+            opts = item.scatter.opts
+        painter.translate(SAMPLE_WIDTH / 2.0, 0.0)
+        drawSymbol(painter, symbol, opts["size"], pg.mkPen(opts["pen"]), pg.mkBrush(opts["brush"]))
+
+
+def add_legend(plot: pg.PlotItem, columns: int) -> Legend:
+    """A framed legend of ``columns`` in the lower left corner of ``plot``'s data,
+    where the plot lists its named items (``PlotItem.addLegend``'s place)."""
+    legend = Legend(columns=columns, text_size=7.0, offset=(6.0, -6.0), pen=(200, 200, 200),
+                    brush=(255, 255, 255, 225), column_gap=10.0, margin=3.0)
+    legend.setParentItem(plot.vb)
+    plot.legend = legend
+    return legend
