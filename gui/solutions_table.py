@@ -102,6 +102,7 @@ class SolutionsModel(QStandardItemModel):
         self._system: UnitSystem = US
         self._stale = False
         self._texts: list[list[str]] = []
+        self.narrow_headers = False
 
     def set_contents(self, solutions: tuple[SolutionRow, ...], system: UnitSystem,
                      stale: bool) -> None:
@@ -171,12 +172,22 @@ class SolutionsModel(QStandardItemModel):
         if role == Qt.ItemDataRole.DisplayRole:
             if column is None:
                 return "#"
-            # Column.header's "symbol (unit)" on two lines keeps the columns narrow.
-            return column.header(self._system).replace(" (", "\n(", 1)
+            # Column.header's "symbol (unit)" on two lines keeps the columns narrow;
+            # where the table is too wide for its view, long symbols break too.
+            text = column.header(self._system).replace(" (", "\n(", 1)
+            if self.narrow_headers:
+                for whole, broken in HEADER_BREAKS.items():
+                    text = text.replace(whole + "\n", broken + "\n", 1)
+            return text
         if role == Qt.ItemDataRole.ToolTipRole:
             unit = column.unit(self._system) if column is not None else ""
             return f"{_tip(section)} ({unit})" if unit else _tip(section)
         return None
+
+
+HEADER_BREAKS = {"air+slide": "air+\nslide", "v_z,land": "v_z,\nland", "overrun": "over-\nrun"}
+"""Where Table 2's longest symbols break when its columns are too wide for the
+view (at 1366 px the overrun and window columns would be off its edge)."""
 
 
 class SolutionsTable(QTableView):
@@ -206,6 +217,7 @@ class SolutionsTable(QTableView):
 
         self._shown: tuple[object, ...] | None = None
         self._measured: dict[int, tuple[object, ...]] = {}
+        self._content_widths: dict[int, int] = {}
         self.solutions_model = SolutionsModel(self)
         self.setModel(self.solutions_model)
         self.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
@@ -247,8 +259,30 @@ class SolutionsTable(QTableView):
             if self._measured.get(column) == key:
                 continue
             self._measured[column] = key
-            header.resizeSection(column, max(self.sizeHintForColumn(column),
+            self._content_widths[column] = self.sizeHintForColumn(column)
+            header.resizeSection(column, max(self._content_widths[column],
                                              header.sectionSizeHint(column)))
+        self._fit_headers()
+
+    def natural_width(self, narrow: bool) -> int:
+        """Width [px] of all columns with the long symbols whole or broken."""
+        model, header = self.solutions_model, self.horizontalHeader()
+        was = model.narrow_headers
+        model.narrow_headers = narrow  # measured only: no signal, nothing repainted
+        try:
+            return sum(max(self._content_widths.get(c, 0), header.sectionSizeHint(c))
+                       for c in range(model.columnCount()))
+        finally:
+            model.narrow_headers = was
+
+    def _fit_headers(self) -> None:
+        """Break the long symbols only where the columns would not fit the view
+        whole; the header gains a line and the sideways scroll bar goes."""
+        narrow = self.natural_width(narrow=False) > self.viewport().width()
+        model = self.solutions_model
+        if narrow != model.narrow_headers:
+            model.narrow_headers = narrow
+            model.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, model.columnCount() - 1)
 
     # Reactions -------------------------------------------------------------
     def _on_document_changed(self, *_: object) -> None:
@@ -314,6 +348,8 @@ class SolutionsTable(QTableView):
     def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802 (Qt's name)
         super().resizeEvent(event)
         self._place_overlays()
+        if self._content_widths:
+            self._fit_headers()
 
     def _place_overlays(self) -> None:
         area = self.viewport().geometry()

@@ -144,3 +144,28 @@ def test_every_table_1_number_shows_whole_at_start_and_after_opening_a_case(qtbo
     for _ in range(4):
         QApplication.processEvents()
     assert elided() == []
+
+
+@pytest.mark.parametrize(("width", "height"), SIZES)
+def test_every_table_2_column_is_in_view(qtbot, tmp_path, width, height):
+    """At 1366 px the longest symbols break over two lines so that the overrun
+    and window columns are in view, with no sideways scrolling; at 1920 px
+    they stay whole."""
+    from PySide6.QtCore import Qt
+
+    window = _window(qtbot, tmp_path, width, height)
+    qtbot.waitUntil(lambda: window.document.result is not None)
+    for _ in range(4):
+        QApplication.processEvents()
+    table = window.solutions
+    model = table.model()
+    header = table.horizontalHeader()
+    right = max(header.sectionViewportPosition(c) + header.sectionSize(c)
+                for c in range(model.columnCount()))
+    assert right <= table.viewport().width()
+    assert table.horizontalScrollBar().maximum() == 0
+    headers = [model.headerData(c, Qt.Orientation.Horizontal) for c in range(model.columnCount())]
+    assert ("air+\nslide\n(ft)" in headers) == (width < 1600), headers
+    last = table.visualRect(model.index(model.rowCount() - 1, model.columnCount() - 1))
+    assert table.viewport().rect().contains(last)  # both rows whole under the taller header
+    window.solutions.grab().save(str(tmp_path / f"table2_{width}x{height}.png"))
