@@ -33,6 +33,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from otm.core import Case, CaseDocument, Problem, Result, validate
 from otm.core.analysis.uncertainty import UncertaintyResult
+from otm.core.files.saved_run import is_current
 from otm.core.model.edit import get_field, set_field
 from otm.core.model.occupants import (
     for_occupant,
@@ -146,6 +147,7 @@ class Document(QObject):
         self._index = 0
         self._case = for_occupant(case, 0) if case.others else case
         self._kept_run = kept_run
+        self._currency: tuple[Case | None, UncertaintyResult | None, bool] = (None, None, True)
         self._scene = scene or Scene()
         self._saved = CaseDocument(case, kept_run, self._scene)  # as last read or written
         self._path = path
@@ -213,6 +215,18 @@ class Document(QObject):
     def kept_run(self) -> UncertaintyResult | None:
         """The Monte Carlo run kept with the case (None: none), maybe out of date."""
         return self._kept_run
+
+    @property
+    def run_out_of_date(self) -> bool:
+        """True when the kept run was made on other inputs than the shown
+        occupant's case has now (False with no run)."""
+        case, run = self.case, self._kept_run
+        if run is None:
+            return False
+        if self._currency[0] is not case or self._currency[1] is not run:
+            # one digest per case and run, however many views ask
+            self._currency = (case, run, is_current(run, case))
+        return not self._currency[2]
 
     @property
     def scene(self) -> Scene:

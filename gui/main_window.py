@@ -51,6 +51,7 @@ from .autosave import Autosaver, default_folder
 from .busy import while_painting
 from .document import Document
 from .labels import SteadyLabel
+from .lazy_panel import LazyPanel
 from .occupant_bar import OccupantBar
 from .paper import PAPERS, paper_for_units
 from .parameters import ParametersPanel
@@ -87,16 +88,17 @@ class MainWindow(QMainWindow):
 
         self.plots = PlotsPanel(self.document, self.selection)
         self.templates = TemplateEditor(self.document)
-        self.parameters = ParametersPanel(self.document)
         self.solutions = SolutionsTable(self.document, self.selection)
         self.trajectory = TrajectoryPanel(self.document, self.selection)
-        self.uncertainty = UncertaintyPanel(self.document, self.selection)
-        self.scene = ScenePanel(self.document)
+        # Out of sight at start-up: built when first shown or asked for.
+        self._parameters = LazyPanel(lambda: ParametersPanel(self.document))
+        self._uncertainty = LazyPanel(lambda: UncertaintyPanel(self.document, self.selection))
+        self._scene = LazyPanel(lambda: ScenePanel(self.document), on_built=self._link_scene)
         self.centre = QTabWidget()
         self.centre.setObjectName("centreTabs")
         self.centre.setDocumentMode(True)
         self.centre.addTab(self.plots, "Plots")
-        self.centre.addTab(self.scene, "Scene")
+        self.centre.addTab(self._scene, "Scene")
         self.occupants = OccupantBar(self.document)
         self.centre.setCornerWidget(self.occupants, Qt.Corner.TopRightCorner)
         centre = QWidget()
@@ -106,16 +108,18 @@ class MainWindow(QMainWindow):
         column.addWidget(self.occupants.summary)
         column.addWidget(self.centre, 1)
         self.setCentralWidget(centre)
-        self._link_scene()
+        selection = self.templates.view.selectionModel()
+        selection.selectionChanged.connect(self._show_selected_in_scene)
+        selection.currentChanged.connect(self._show_selected_in_scene)
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks
                             | QMainWindow.DockOption.AllowTabbedDocks)
         self.templates_dock = self._dock("Templates", self.templates,
                                          Qt.DockWidgetArea.LeftDockWidgetArea)
         self.trajectory_dock = self._dock("Trajectory", self.trajectory,
                                           Qt.DockWidgetArea.LeftDockWidgetArea)
-        self.parameters_dock = self._dock("Case", self.parameters,
+        self.parameters_dock = self._dock("Case", self._parameters,
                                           Qt.DockWidgetArea.LeftDockWidgetArea)
-        self.uncertainty_dock = self._dock("Uncertainty", self.uncertainty,
+        self.uncertainty_dock = self._dock("Uncertainty", self._uncertainty,
                                            Qt.DockWidgetArea.LeftDockWidgetArea)
         self.tabifyDockWidget(self.templates_dock, self.parameters_dock)
         self.tabifyDockWidget(self.parameters_dock, self.uncertainty_dock)
@@ -159,26 +163,49 @@ class MainWindow(QMainWindow):
         dock = QDockWidget(title, self)
         dock.setObjectName(f"{title}Dock")
         dock.setWidget(widget)
+        if isinstance(widget, LazyPanel):
+            widget.build_when_seen(dock)
         dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
                          | QDockWidget.DockWidgetFeature.DockWidgetFloatable
                          | QDockWidget.DockWidgetFeature.DockWidgetClosable)
         self.addDockWidget(area, dock)
         return dock
 
-    def _link_scene(self) -> None:
+    @property
+    def parameters(self) -> ParametersPanel:
+        """The Case dock's panel (built if it was not yet)."""
+        return self._parameters.panel()
+
+    @property
+    def uncertainty(self) -> UncertaintyPanel:
+        """The Uncertainty dock's panel (built if it was not yet)."""
+        return self._uncertainty.panel()
+
+    @property
+    def scene(self) -> ScenePanel:
+        """The Scene tab's view (built if it was not yet)."""
+        return self._scene.panel()
+
+    def _link_scene(self, scene: ScenePanel) -> None:
         """The template table and the Scene view select the same templates."""
         view = self.templates.view
-        self.scene.template_clicked.connect(lambda row: view.select_rows([row]))
-        self.scene.wanted.connect(lambda: self.centre.setCurrentWidget(self.scene))
+        scene.template_clicked.connect(lambda row: view.select_rows([row]))
+        scene.wanted.connect(self.show_scene_view)
+        self._show_selected_in_scene()
 
-        def selected(*_: object) -> None:
-            rows = view.selected_rows()
-            if not rows and view.currentIndex().isValid():
-                rows = [view.currentIndex().row()]
-            self.scene.show_rows([r for r in rows if r < self.templates.model.template_count])
+    def show_scene_view(self) -> None:
+        """Bring the Scene tab to the front."""
+        self.centre.setCurrentWidget(self._scene)
 
-        view.selectionModel().selectionChanged.connect(selected)
-        view.selectionModel().currentChanged.connect(selected)
+    def _show_selected_in_scene(self, *_: object) -> None:
+        scene = self._scene.built()
+        if scene is None:
+            return  # it shows the selection once it is built
+        view = self.templates.view
+        rows = view.selected_rows()
+        if not rows and view.currentIndex().isValid():
+            rows = [view.currentIndex().row()]
+        scene.show_rows([r for r in rows if r < self.templates.model.template_count])
 
     def _restore_layout(self) -> None:
         settings = QSettings()
@@ -267,7 +294,7 @@ class MainWindow(QMainWindow):
             self.paper_actions.addAction(action)
             action.triggered.connect(lambda _=False, k=key: self.set_paper(k))
         self.quit_action = self._action("&Quit", self.close, QKeySequence.StandardKey.Quit)
-        self.scene_menu = SceneMenu(self.scene, self)
+        self.scene_menu = SceneMenu(lambda: self.scene, self)
         self.recent_menu = QMenu("Open &Recent", self)
         self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
         for a in (self.new_action, self.open_action, self.recent_menu, self.example_action,
@@ -310,7 +337,7 @@ class MainWindow(QMainWindow):
         """The case's kept Monte Carlo run as bands on the plots; after an
         edit of the inputs they stay, marked out of date."""
         run = self.document.kept_run
-        shown = (run, self.uncertainty.out_of_date)
+        shown = (run, self.document.run_out_of_date)
         if shown != self._bands_shown:
             self._bands_shown = shown
             self.plots.show_uncertainty(run, out_of_date=shown[1])
@@ -414,7 +441,9 @@ class MainWindow(QMainWindow):
         """Show another case (a fresh undo history); ``problems``: a file's own;
         ``kept_run``: the Monte Carlo run its file keeps; ``scene``: its scene diagram."""
         self.selection.clear()
-        self.scene.tools.stop_calibration()
+        view = self._scene.built()
+        if view is not None:
+            view.tools.stop_calibration()
         self.document.replace_case(case, path, problems, kept_run, scene)
         self._select_first_solution()
 
@@ -773,8 +802,10 @@ class MainWindow(QMainWindow):
         if not self._confirm_discard():
             event.ignore()
             return
-        self.uncertainty.cancel()
-        self.uncertainty.wait(5)
+        uncertainty = self._uncertainty.built()
+        if uncertainty is not None:
+            uncertainty.cancel()
+            uncertainty.wait(5)
         self.document.solver.cancel()
         self._save_layout()
         self.autosaver.discard()

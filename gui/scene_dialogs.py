@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 from PySide6.QtGui import QAction, QImageReader
@@ -181,9 +182,10 @@ class PointsDialog(QDialog):
 class SceneMenu(QMenu):
     """File › Scene, acting on a :class:`ScenePanel`."""
 
-    def __init__(self, panel: ScenePanel, parent: QWidget | None = None) -> None:
+    def __init__(self, panel: ScenePanel | Callable[[], ScenePanel],
+                 parent: QWidget | None = None) -> None:
         super().__init__("Sc&ene", parent)
-        self.panel = panel
+        self._panel = panel
         self.last_error: QMessageBox | None = None
         self.underlay_action = self._add("&Underlay Image…", self.choose_underlay)
         self.calibrate_action = self._add("&Calibrate Underlay", self.calibrate)
@@ -192,6 +194,11 @@ class SceneMenu(QMenu):
         self.points_action = self._add("Import &Points…", self.choose_points)
         self.remove_points_action = self._add("Remove Points", self.remove_points)
         self.aboutToShow.connect(self._update)
+
+    @property
+    def panel(self) -> ScenePanel:
+        """The Scene view the menu acts on (``panel``, or what it returns)."""
+        return self._panel if isinstance(self._panel, ScenePanel) else self._panel()
 
     def _add(self, text: str, slot: object) -> QAction:
         action = self.addAction(text)

@@ -30,9 +30,9 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from otm.core import Case, Result
+from otm.core import Result
 from otm.core.analysis.uncertainty import Cluster, UncertaintyResult, baseline_candidates
-from otm.core.files.saved_run import is_current, run_occupant
+from otm.core.files.saved_run import run_occupant
 from otm.core.files.tables import SOLUTION_COLUMNS, Column, format_number
 from otm.core.model.occupants import occupant_label
 from otm.core.model.units import UnitSystem
@@ -148,7 +148,6 @@ class ResultsView(QWidget):
         super().__init__(parent)
         self.document = document
         self.selection = selection
-        self._currency: tuple[Case | None, UncertaintyResult | None, bool] = (None, None, True)
         self._histogram_labels: list[pg.TextItem] = []
         self._histogram_ranges: tuple[tuple[float, float], tuple[float, float]] | None = None
         self._nominal_lines: list[pg.InfiniteLine] = []
@@ -244,13 +243,7 @@ class ResultsView(QWidget):
     @property
     def out_of_date(self) -> bool:
         """True when the case keeps a run made on other inputs than it has now."""
-        case, run = self.document.case, self.document.kept_run
-        if run is None:
-            return False
-        if self._currency[0] is not case or self._currency[1] is not run:
-            # one digest per case and run, not one per asker
-            self._currency = (case, run, is_current(run, case))
-        return not self._currency[2]
+        return self.document.run_out_of_date
 
     def update_out_of_date(self) -> None:
         """Show the out-of-date mark when the kept run is out of date (or is

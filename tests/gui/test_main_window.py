@@ -610,3 +610,40 @@ def test_text_typed_into_a_cell_marks_the_window_modified(window):
     assert window.isWindowModified()
     doc.undo_stack.undo()
     assert not doc.modified
+
+
+def test_the_hidden_panels_are_built_when_first_shown(window, tmp_path):
+    """The Case and Uncertainty docks and the Scene tab, out of sight at start,
+    are built when first shown; meanwhile the plots still mark a kept run out of
+    date after an edit."""
+    from otm.core.analysis.uncertainty import run_uncertainty
+    from otm.gui.uncertainty_panel import UncertaintyPanel
+
+    hidden = {"Case": window._parameters, "Uncertainty": window._uncertainty,
+              "Scene": window._scene}
+    assert [name for name, slot in hidden.items() if slot.is_built] == []
+    case = window.document.case
+    run = run_uncertainty(case, draws=40, seed=3)
+    window.document.keep_run(run)
+    window.document.edit(edit.set_field(case, "rest.y", case.rest.y + 1.0), "rest y")
+    assert not window._uncertainty.is_built
+    label = window.plots.legends["longitudinal"].getLabel(
+        window.plots.uncertainty_legend_samples["longitudinal"])
+    assert label is not None
+    assert "out of date" in label.text
+
+    window.uncertainty_dock.raise_()
+    QApplication.processEvents()
+    assert window._uncertainty.is_built
+    panel = window._uncertainty.built()
+    assert isinstance(panel, UncertaintyPanel)
+    assert panel.isVisible()
+    assert panel.out_of_date
+    window.parameters_dock.raise_()
+    QApplication.processEvents()
+    assert window._parameters.is_built
+    assert window.parameters.isVisible()
+    window.templates.view.select_rows([3])
+    window.show_scene_view()
+    assert window.scene.isVisible()
+    assert window.scene.selected_rows == [3]  # the table's selection, shown once built

@@ -63,7 +63,8 @@ def window(qtbot, tmp_path) -> MainWindow:
     qtbot.addWidget(window)
     window.fit_to(1366, 768)
     window.show()
-    window.centre.setCurrentWidget(window.scene)
+    window.show_scene_view()
+    assert window.scene.isVisible()
     QApplication.processEvents()
     return window
 
@@ -354,7 +355,7 @@ def test_a_hidden_scene_catches_up_with_the_edits_when_shown(qtbot, window):
     before = panel.cg_item.getData()[0][5]
     doc.edit(set_template_values(doc.case, [(5, "ds", doc.case.templates[5].ds + 3.0)]), "ds")
     assert panel.cg_item.getData()[0][5] == before  # not drawn while hidden
-    window.centre.setCurrentWidget(panel)
+    window.show_scene_view()
     assert panel.cg_item.getData()[0][5] == pytest.approx(before + 3.0 * panel.per_metre,
                                                            rel=1e-3, abs=1e-6)
 
