@@ -468,19 +468,19 @@ class MainWindow(QMainWindow):
         """Read ``path`` (.otm or .xlsx) and show it; on failure say why and keep the case.
 
         A workbook opens as a new, unsaved case (Save writes a .otm). A case
-        file that holds problems opens with them listed and their cells and
-        fields marked, to be fixed here; only a file that cannot be read as a
-        case is refused.
+        file or workbook that holds problems opens with them listed and their
+        cells and fields marked, to be fixed here; only a file that cannot be
+        read as a case is refused.
         """
         from otm.core.files.workbook import WORKBOOK_SUFFIXES
 
         problems: list[Problem] = []
         try:
             if path.suffix.lower() in WORKBOOK_SUFFIXES:  # .ods, .xls: "save it as .xlsx"
-                from otm.core.files.workbook import read_workbook_document
+                from otm.core.files.workbook import read_workbook_for_editing
 
-                record, notes = while_painting(self, f"Reading “{path.name}”…",
-                                               lambda: read_workbook_document(path))
+                record, notes, problems = while_painting(
+                    self, f"Reading “{path.name}”…", lambda: read_workbook_for_editing(path))
             else:
                 record, notes, problems = read_document_for_editing(path)
         except CaseError as exc:

@@ -71,6 +71,7 @@ from .workbook_read import (
     read_templates,
     read_workbook,
     read_workbook_document,
+    read_workbook_for_editing,
 )
 from .workbook_write import (
     MAX_CURVE_ROWS,
@@ -86,5 +87,6 @@ __all__ = ["HEADER_ROW", "HEADER_SCAN_ROWS", "MAX_CELL_STYLES", "MAX_COLUMNS",
            "SHEET_CASE", "SHEET_CURVES", "SHEET_ROWS", "SHEET_SOLUTIONS", "SHEET_TEMPLATES",
            "WORKBOOK_SUFFIXES", "case_items", "curve_samples", "import_templates",
            "input_format", "number_format", "program_version", "read_templates",
-           "read_workbook", "read_workbook_document", "save_workbook", "workbook_bytes",
+           "read_workbook", "read_workbook_document", "read_workbook_for_editing",
+           "save_workbook", "workbook_bytes",
            "write_workbook"]

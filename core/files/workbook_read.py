@@ -36,7 +36,7 @@ from ..model.case_dict import FORMAT, VERSION
 from ..model.edit import with_path_input
 from ..model.units import FOOT, UNIT_NAMES, Quantity, UnitSystem, unit_system
 from ..model.vehicle import trip_speed
-from .case_json import case_from_dict
+from .case_json import UnsolvableCaseError, case_from_dict
 from .document import CaseDocument
 from .occupant_json import MAX_OCCUPANTS
 from .saved_run import RecordError
@@ -695,15 +695,37 @@ def read_workbook_document(path: str | os.PathLike[str]) -> tuple[CaseDocument, 
     with every problem, each naming its sheet and cell; a workbook without a
     Case sheet is refused (its templates can be imported into an open case).
     """
+    document, notes, _ = _read_workbook(path, editing=False)
+    return document, notes
+
+
+def read_workbook_for_editing(path: str | os.PathLike[str]
+                              ) -> tuple[CaseDocument, list[str], list[Problem]]:
+    """As :func:`read_workbook_document`, for a workbook to be fixed in the
+    application: one whose cells can be read as a case but hold problems (a
+    cell that is not a number or is empty, a value no rollover has) gives the
+    case as far as the workbook gives it (NaN where a number is unusable) and
+    its problems, each naming its sheet and cell, instead of raising.
+
+    Raises CaseError only for a workbook that cannot be read as a case at all:
+    missing, unreadable, with no Case sheet, no Key and Value header on it, or
+    no Templates sheet with a header row.
+    """
+    return _read_workbook(path, editing=True)
+
+
+def _read_workbook(path: str | os.PathLike[str], editing: bool
+                   ) -> tuple[CaseDocument, list[str], list[Problem]]:
     source = str(path)
     book = _open(path)
     try:
-        return _read_case_book(book, source)
+        return _read_case_book(book, source, editing)
     finally:
         book.close()
 
 
-def _read_case_book(book: _Book, source: str) -> tuple[CaseDocument, list[str]]:
+def _read_case_book(book: _Book, source: str, editing: bool
+                    ) -> tuple[CaseDocument, list[str], list[Problem]]:
     case_sheet = book.find(SHEET_CASE)
     if case_sheet is None:
         raise CaseError([_no_case_sheet(book)], source)
@@ -740,7 +762,9 @@ def _read_case_book(book: _Book, source: str) -> tuple[CaseDocument, list[str]]:
     except CaseError as exc:
         problems += [_at_cell(p, params, table) for p in exc.problems
                      if not _covered(p, params, table)]
-    if problems or case is None:
+        if editing and table is not None and isinstance(exc, UnsolvableCaseError):
+            case, warns = exc.case, list(exc.notes)
+    if case is None or (problems and not editing):
         raise CaseError(sorted(problems, key=_reading_order), source)
     notes = [_note_at_cell(w, params) for w in warns] + params.notes
     if table is not None:
@@ -757,7 +781,7 @@ def _read_case_book(book: _Book, source: str) -> tuple[CaseDocument, list[str]]:
         except (RecordError, CaseError) as exc:
             detail = exc.describe() if isinstance(exc, CaseError) else str(exc)
             notes.append(f"{detail}; the saved Monte Carlo run is left out")
-    return CaseDocument(case, run), notes
+    return CaseDocument(case, run), notes, sorted(problems, key=_reading_order)
 
 
 def _reading_order(p: Problem) -> tuple[int, int, int]:

@@ -647,3 +647,66 @@ def test_the_hidden_panels_are_built_when_first_shown(window, tmp_path):
     window.show_scene_view()
     assert window.scene.isVisible()
     assert window.scene.selected_rows == [3]  # the table's selection, shown once built
+
+
+def _broken_workbook(tmp_path):
+    """The example as a workbook a colleague mistyped: a word in a Δs cell,
+    a negative CG height."""
+    import openpyxl
+
+    from otm.core.files.casefile import read_example
+    from otm.core.files.workbook import save_workbook
+
+    path = tmp_path / "mistyped.xlsx"
+    save_workbook(read_example()[0], path)
+    book = openpyxl.load_workbook(path)
+    templates = book["Templates"]
+    header = next(r for r in templates.iter_rows() if r[0].value == "#")
+    ds_column = next(c.column_letter for c in header if str(c.value).startswith("Δs"))
+    templates[f"{ds_column}{header[0].row + 5}"] = "twenty"  # template 4
+    case_sheet = book["Case"]
+    cg = next(r for r in case_sheet.iter_rows() if r[3].value == "vehicle.cg_height")
+    cg[1].value = -3.5
+    book.save(path)
+    return path, f"{ds_column}{header[0].row + 5}", f"B{cg[1].row}"
+
+
+def test_a_workbook_with_problems_opens_with_them_marked_and_can_be_fixed(window, tmp_path):
+    """Nothing in a colleague's workbook is lost for a mistyped cell: it opens
+    with each problem named by its sheet and cell, the table's cell marked, and
+    solves once the cells are fixed."""
+    from otm.core.model.units import FOOT
+    from otm.gui.template_model import PROBLEM_BACKGROUND
+
+    path, ds_cell, cg_cell = _broken_workbook(tmp_path)
+    assert window.open_path(path)
+    doc = window.document
+    assert doc.path is None  # a workbook opens as a new, unsaved case
+    listed = [str(p) for p in doc.problems]
+    assert any(f"Case!{cg_cell}" in p and "greater than 0" in p for p in listed), listed
+    assert any(f"Templates!{ds_cell}" in p and "twenty" in p for p in listed), listed
+    assert doc.case.templates[5].ds == pytest.approx(16.4 * FOOT)  # the rest is read
+    model = window.templates.model
+    index = model.index(4, model.column_of("ds"))
+    assert model.data(index, Qt.ItemDataRole.BackgroundRole) == PROBLEM_BACKGROUND
+    assert window.templates.problems_list.count() == len(listed)
+
+    window.parameters.fields["vehicle.cg_height"].setValue(3.5)
+    model.set_texts([(4, model.column_of("ds"), "19.3")], "Fix Δs")
+    assert not doc.problems
+    assert doc.result is not None
+    assert doc.result.case is doc.case
+    assert len(doc.result.solutions) == 2
+
+
+def test_a_workbook_that_is_no_case_is_still_refused(window, tmp_path):
+    import openpyxl
+
+    path = tmp_path / "notes.xlsx"
+    book = openpyxl.Workbook()
+    book.active["A1"] = "just some notes"
+    book.save(path)
+    title = window.windowTitle()
+    assert not window.open_path(path)
+    assert "cannot be opened" in window.last_error.text()
+    assert window.windowTitle() == title
