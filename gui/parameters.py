@@ -590,7 +590,10 @@ class ParametersPanel(QWidget):
             if isinstance(widget, KnownSpeedEdit) and widget.mistake:
                 messages[path] = [widget.mistake]
         for problem in problems:
-            for path in _paths_of(problem.where):
+            # A workbook's problem is at its cell; its field names the case's field.
+            at_cell = problem.row is None and problem.field and "!" in problem.where
+            named = problem.field if at_cell else problem.where
+            for path in _paths_of(named):
                 messages.setdefault(path, []).append(problem.message)
         warned: dict[str, list[str]] = {}
         for warning in warnings_of(self.document):

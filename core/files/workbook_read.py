@@ -826,7 +826,8 @@ def _at_cell(p: Problem, params: _Params, table: _Table | None) -> Problem:
     if table is not None and p.row is not None and 0 <= p.row < len(table.rows):
         return Problem(table.cell(p.row, p.field or table.lead), str(p), p.row, p.field)
     if p.where in params.cells:
-        return Problem(params.cells[p.where], str(p), p.row, p.field)
+        return Problem(params.cells[p.where], str(p), p.row,
+                       p.where if p.row is None else p.field)
     if p.where == "templates" and table is not None:
         return Problem(f"{table.sheet}!A{table.header_row}", str(p))
     section = p.where.split(".")[0]

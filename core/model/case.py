@@ -38,7 +38,9 @@ class Problem:
 
     ``where`` names the place as a user sees it: ``"vehicle.drag_factor"``,
     ``"template 3, ds"`` (templates are numbered from 0 like Table 1's
-    points) or ``"file"``. ``row`` and ``field`` let a table find the cell.
+    points), a workbook's cell (``"Case!B12"``) or ``"file"``. ``row`` and
+    ``field`` let a table find the cell; with no ``row``, ``field`` may name the
+    case's field a workbook cell holds (``"vehicle.cg_height"``).
     """
 
     where: str

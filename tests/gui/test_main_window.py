@@ -690,6 +690,7 @@ def test_a_workbook_with_problems_opens_with_them_marked_and_can_be_fixed(window
     index = model.index(4, model.column_of("ds"))
     assert model.data(index, Qt.ItemDataRole.BackgroundRole) == PROBLEM_BACKGROUND
     assert window.templates.problems_list.count() == len(listed)
+    assert window.parameters.invalid_fields() == ["vehicle.cg_height"]
 
     window.parameters.fields["vehicle.cg_height"].setValue(3.5)
     model.set_texts([(4, model.column_of("ds"), "19.3")], "Fix Δs")
