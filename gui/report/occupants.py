@@ -1,8 +1,8 @@
 """The report's part for each further occupant of a case of several: its
-Table 2 (with its near misses, candidates and bands) under its name, its seat
-and portal, its point-of-rest plots (Figs 5–6: Figs 3–4 are the vehicle's,
-the same for every occupant) and the top and side views of each of its
-solutions.
+inputs (seat and portal, slide, point of rest), its Table 2 (with its near
+misses, candidates and bands) under its name, its point-of-rest plots
+(Figs 5–6: Figs 3–4 are the vehicle's, the same for every occupant) and the
+top and side views of each of its solutions.
 
 The first occupant is the report's own case; each further one is reported
 from its single-occupant case (:func:`otm.core.model.occupants.for_occupant`),
@@ -17,35 +17,27 @@ from typing import TYPE_CHECKING
 from otm.core.files.tables import format_number
 
 from .scene_views import ejection_page
-from .typeset import SMALL, Anchor, Block, PageBreak, Paragraph, heading
+from .typeset import Anchor, Block, PageBreak, Paragraph, Row, Table, heading
 
 if TYPE_CHECKING:
     from .sections import Report
 
 
-def seat_sentence(report: Report, name: str) -> str:
-    """The occupant's seat, portal and slide, in the case's units."""
-    o = report.case.occupant
-    return (f"Occupant {name}: seat χ = {report.show(o.chi, 'length', 2, True)} fore–aft "
-            f"from the CG, {report.show(o.lateral, 'length', 2, True)} to the left and "
-            f"{report.show(o.height, 'length', 2, True)} above it; γ = "
-            f"{report.show(o.gamma, 'length', 2, True)} to the {o.portal} portal, χ̇ = "
-            f"{report.show(o.chi_dot, 'speed', 2, True)}.")
-
-
 def occupant_section(report: Report, name: str, solutions: Sequence[Block],
-                     figures: Sequence[Block] = ()) -> list[Block]:
-    """One further occupant's part: ``solutions`` (its Table 2 section, as the
-    report's own) under its name, ``figures`` (its Figs 5–6) on a page of their
-    own, then a page per solution with its views."""
+                     figures: Sequence[Block] = (),
+                     inputs: tuple[Table, Table, Table] | None = None) -> list[Block]:
+    """One further occupant's part: its ``inputs`` (the tables of its seat, slide
+    and point of rest, as the case holds them), ``solutions`` (its Table 2
+    section, as the report's own) under its name, ``figures`` (its Figs 5–6)
+    on a page of their own, then a page per solution with its views."""
     body = [b for b in solutions if not isinstance(b, Anchor)]
     if body and isinstance(body[0], Paragraph):
         body = body[1:]  # the section's heading, named for this occupant below
-    out: list[Block] = [
-        heading(f"Occupant {name}: ejection solutions (Table 2)", before=0.0),
-        Paragraph(seat_sentence(report, name), SMALL),
-        *body,
-    ]
+    out: list[Block] = [heading(f"Occupant {name}: inputs", before=0.0)]
+    if inputs is not None:
+        occupant, slide, rest = inputs
+        out.append(Row([(0.5, [occupant]), (0.5, [rest, slide])]))
+    out += [heading(f"Occupant {name}: ejection solutions (Table 2)"), *body]
     if figures:
         out += [PageBreak(), *figures]
     for i, e in enumerate(report.result.solutions, 1):

@@ -317,7 +317,7 @@ def build_blocks(report: Report) -> list[Block]:
     for name, other in report.other_occupants():
         figures = [por_chart(other, "x", name), por_chart(other, "y", name)]
         blocks += [PageBreak(), *occupant_section(other, name, solutions_section(other),
-                                                  figures)]
+                                                  figures, occupant_inputs(other, name))]
     blocks += uncertainty_section(report)
     blocks += [PageBreak(), *method_section(report)]
     blocks += audit_section(report)
@@ -512,7 +512,7 @@ def inputs_section(report: Report) -> list[Block]:
     case, s = report.case, report.system
     # The first occupant's inputs (the others' are in their own parts of the report).
     data = case_to_dict(dataclasses.replace(case, others=(), occupant_name=""))
-    veh, occ = data["vehicle"], data["occupant"]
+    veh = data["vehicle"]
     length, rate = s.label("length"), s.label("rate")
     res = report.result
     units = {"us": "US customary: lengths in ft, vehicle and occupant speeds in mph",
@@ -538,38 +538,8 @@ def inputs_section(report: Report) -> list[Block]:
         ("number of templates", "", str(len(case.templates)), ""),
         ("units", "", case.units.upper(), ""),
     ]), caption="Model options", zebra=False, keep=True)
-    o = case.occupant
-
-    def seat(key: str, value: float, quantity: Quantity) -> str:
-        """The seat as the file holds it where it was given so, else derived
-        (to DERIVED_DIGITS significant figures, marked †)."""
-        if key in occ:
-            return held_text(occ[key])
-        return f"{significant_text(s.from_si(value, quantity))} †"
-
-    occupant = Table(KV_COLS, _kv_rows([
-        ("seat forward of the CG", "χ", held_text(occ["chi"]), length),
-        ("seat to the left of the CG", "ρ cos φ", seat("lateral", o.lateral, "length"),
-         length),
-        ("seat above the CG", "ρ sin φ", seat("height", o.height, "length"), length),
-        ("seat radius", "ρ", seat("rho", o.rho, "length"), length),
-        ("seat angle", "φ", seat("phi", o.phi, "angle"), "deg"),
-        ("fore–aft speed in the vehicle", "χ̇", held_text(occ["chi_dot"]), s.label("speed")),
-        ("travel to the portal (Eq 30)", "γ", held_text(occ["gamma"]), length),
-        ("portal", "", f"{o.portal} side (Eq {27 if o.portal == 'leading' else 28})", ""),
-    ]), caption="Occupant" if not case.others else f"Occupant {occupant_label(case, 0)}",
-        zebra=False, keep=True)
-    slide = Table(KV_COLS, _kv_rows([
-        ("least occupant–ground friction", "μ_min", held_text(data["slide"]["mu_min"]), ""),
-        ("greatest occupant–ground friction", "μ_max", held_text(data["slide"]["mu_max"]),
-         ""),
-    ]), caption="Slide (Eq 38)", zebra=False, keep=True)
-    rest = Table(KV_COLS, _kv_rows([
-        ("along the road", "x", held_text(data["rest"]["x"]), length),
-        ("to the left", "y", held_text(data["rest"]["y"]), length),
-        ("match tolerance", "", held_text(data["rest"]["tolerance"]), length),
-    ]), caption="Occupant's point of rest" if not case.others else
-        f"Occupant {occupant_label(case, 0)}'s point of rest", zebra=False, keep=True)
+    occupant, slide, rest = occupant_inputs(report, occupant_label(case, 0) if case.others
+                                            else None)
     out: list[Block] = [
         Anchor("inputs"), heading("Inputs", before=0.0),
         Paragraph(f"{units}; angles in degrees; roll angles in roll numbers (1 roll = 360°, "
@@ -599,6 +569,51 @@ def inputs_section(report: Report) -> list[Block]:
         out.append(Table(cols, rows, caption="Templates as entered (Table 1 rounds them)",
                          stretch=False))
     return out
+
+
+def occupant_inputs(report: Report, name: str | None) -> tuple[Table, Table, Table]:
+    """The tables of the report's occupant's inputs as the case holds them: its
+    seat and portal, its slide and its point of rest (``name``: the occupant's,
+    in a case of several)."""
+    case, s = report.case, report.system
+    data = case_to_dict(dataclasses.replace(case, others=(), occupant_name=""))
+    occ = data["occupant"]
+    length = s.label("length")
+    o = case.occupant
+
+    def seat(key: str, value: float, quantity: Quantity) -> str:
+        """The seat as the file holds it where it was given so, else derived
+        (to DERIVED_DIGITS significant figures, marked †)."""
+        if key in occ:
+            return held_text(occ[key])
+        return f"{significant_text(s.from_si(value, quantity))} †"
+
+    occupant = Table(KV_COLS, _kv_rows([
+        ("seat forward of the CG", "χ", held_text(occ["chi"]), length),
+        ("seat to the left of the CG", "ρ cos φ", seat("lateral", o.lateral, "length"),
+         length),
+        ("seat above the CG", "ρ sin φ", seat("height", o.height, "length"), length),
+        ("seat radius", "ρ", seat("rho", o.rho, "length"), length),
+        ("seat angle", "φ", seat("phi", o.phi, "angle"), "deg"),
+        ("fore–aft speed in the vehicle", "χ̇", held_text(occ["chi_dot"]), s.label("speed")),
+        ("travel to the portal (Eq 30)", "γ", held_text(occ["gamma"]), length),
+        ("portal", "", f"{o.portal} side (Eq {27 if o.portal == 'leading' else 28})", ""),
+    ]), caption="Occupant" if name is None else f"Occupant {name}", zebra=False, keep=True)
+    slide = Table(KV_COLS, _kv_rows([
+        ("least occupant–ground friction", "μ_min", held_text(data["slide"]["mu_min"]), ""),
+        ("greatest occupant–ground friction", "μ_max", held_text(data["slide"]["mu_max"]),
+         ""),
+    ]), caption="Slide (Eq 38)" if name is None else f"Occupant {name}'s slide (Eq 38)",
+        zebra=False, keep=True)
+    rest = Table(KV_COLS, _kv_rows([
+        ("along the road", "x", held_text(data["rest"]["x"]), length),
+        ("to the left", "y", held_text(data["rest"]["y"]), length),
+        ("match tolerance", "", held_text(data["rest"]["tolerance"]), length),
+    ]), caption="Occupant's point of rest" if name is None else
+        f"Occupant {name}'s point of rest", zebra=False, keep=True)
+    return occupant, slide, rest
+
+
 
 
 def table1_section(report: Report) -> list[Block]:

@@ -35,7 +35,24 @@ def test_each_occupant_has_its_table_2_under_its_name(two_text: str) -> None:
     assert first < second
     assert two_text.count("Table 2: ejection solutions") == 2
     assert "(292.0, -15.5) ft" in two_text[second:]
-    assert "2.50 ft to the left and 2.00 ft above it" in two_text[second:]
+
+
+def test_each_further_occupant_has_its_inputs_as_the_case_holds_them(two_text: str) -> None:
+    """2L's seat, slide and point of rest in its own part, as entered (an
+    opposing expert checks every input)."""
+    case = read_example("two-occupants")[0]
+    second = case.others[0]
+    start = two_text.index("Occupant 2L: inputs")
+    part = two_text[start:two_text.index("Occupant 2L: ejection solutions (Table 2)")]
+    lines = {" ".join(line.split()) for line in part.splitlines()}
+    assert any(line.startswith("seat to the left of the ρ cos φ 2.5 ft") for line in lines)
+    assert "Occupant 2L's point of rest" in part
+    assert "Occupant 2L's slide (Eq 38)" in part
+    flowing = " ".join(part.split())
+    assert "along the road x 292 ft" in flowing
+    assert f"least occupant–ground friction μ_min {second.slide.mu_min:g}" in flowing
+    assert f"greatest occupant–ground friction μ_max {second.slide.mu_max:g}" in flowing
+    assert "leading side (Eq 27)" in flowing
 
 
 def test_each_solution_of_the_second_occupant_has_its_views(two_text: str) -> None:
