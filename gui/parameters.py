@@ -591,8 +591,9 @@ class ParametersPanel(QWidget):
                 messages[path] = [widget.mistake]
         for problem in problems:
             # A workbook's problem is at its cell; its field names the case's field.
-            at_cell = problem.row is None and problem.field and "!" in problem.where
-            named = problem.field if at_cell else problem.where
+            named = problem.where
+            if problem.row is None and problem.field and "!" in problem.where:
+                named = problem.field
             for path in _paths_of(named):
                 messages.setdefault(path, []).append(problem.message)
         warned: dict[str, list[str]] = {}
