@@ -70,6 +70,10 @@ OPEN_FILTER = "Cases and workbooks (*.otm *.xlsx);;OTM cases (*.otm);;Excel work
 EXCEL_FILTER = "Excel workbooks (*.xlsx)"
 OPENABLE = (".otm", ".xlsx", ".ods", ".xls")  # the last two: to say "save it as .xlsx"
 RECENT_MAX = 8
+SMALL_SCREEN = (1500, 900)
+"""A screen narrower or lower than this [px] gets the window maximised at first start."""
+MIN_WINDOW = (1280, 700)
+"""The least first-start window [px] the layout is made for."""
 PAPER = ("C. B. Hovey, M. L. Kaplan, R. L. Piziali: Occupant Trajectory Model using "
          "Case-Specific Accident Reconstruction Data for Vehicle Position, Roll, and Yaw")
 
@@ -217,11 +221,23 @@ class MainWindow(QMainWindow):
         self.resize_for_screen()
 
     def resize_for_screen(self) -> None:
-        """A first layout that fits the screen: at least 1280×720, at most 1920×1200."""
+        """A first layout that fits the screen: nine tenths of it, at least
+        MIN_WINDOW and at most 1920×1200; on a screen smaller than SMALL_SCREEN
+        (a 1366×768 laptop) but not than MIN_WINDOW, the whole screen,
+        maximised, since nine tenths of it would leave Table 2 and Figs 5–6 too
+        little room."""
         screen = self.screen().availableGeometry() if self.screen() else None
-        width = min(1920, max(1280, int(screen.width() * 0.9))) if screen else 1360
-        height = min(1200, max(700, int(screen.height() * 0.9))) if screen else 740
-        self.fit_to(width, height)
+        if screen is None:
+            self.fit_to(1360, 740)
+            return
+        small = screen.width() < SMALL_SCREEN[0] or screen.height() < SMALL_SCREEN[1]
+        if small and screen.width() >= MIN_WINDOW[0] and screen.height() >= MIN_WINDOW[1]:
+            self.fit_to(screen.width(), screen.height())
+            self.move(screen.topLeft())
+            self.setWindowState(self.windowState() | Qt.WindowState.WindowMaximized)
+            return
+        self.fit_to(min(1920, max(MIN_WINDOW[0], int(screen.width() * 0.9))),
+                    min(1200, max(MIN_WINDOW[1], int(screen.height() * 0.9))))
 
     def fit_to(self, width: int, height: int) -> None:
         """Resize to ``width``×``height`` [px] and share the room out: the

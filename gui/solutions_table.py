@@ -276,9 +276,12 @@ class SolutionsTable(QTableView):
             model.narrow_headers = was
 
     def _fit_headers(self) -> None:
-        """Break the long symbols only where the columns would not fit the view
-        whole; the header gains a line and the sideways scroll bar goes."""
-        narrow = self.natural_width(narrow=False) > self.viewport().width()
+        """Break the long symbols only where that makes the columns fit the
+        view: the header gains a line and the sideways scroll bar goes. Where
+        even the broken symbols do not fit, the headers stay whole and the
+        table scrolls sideways (its height was given for that header)."""
+        room = self.viewport().width()
+        narrow = self.natural_width(narrow=False) > room >= self.natural_width(narrow=True)
         model = self.solutions_model
         if narrow != model.narrow_headers:
             model.narrow_headers = narrow

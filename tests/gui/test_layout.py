@@ -169,3 +169,27 @@ def test_every_table_2_column_is_in_view(qtbot, tmp_path, width, height):
     last = table.visualRect(model.index(model.rowCount() - 1, model.columnCount() - 1))
     assert table.viewport().rect().contains(last)  # both rows whole under the taller header
     window.solutions.grab().save(str(tmp_path / f"table2_{width}x{height}.png"))
+
+
+@pytest.mark.parametrize(("screen", "maximised", "size"), [
+    ((1366, 740), True, (1366, 740)),    # a 1366×768 laptop's room under its panel
+    ((1280, 720), True, (1280, 720)),
+    ((1920, 1040), False, (1728, 936)),  # nine tenths of a large screen
+    ((2560, 1400), False, (1920, 1200)),
+    ((800, 800), False, (1280, 720)),    # smaller than the layout is made for
+])
+def test_the_first_window_fills_a_small_screen(qtbot, tmp_path, monkeypatch, screen,
+                                              maximised, size):
+    from PySide6.QtCore import QRect, Qt
+
+    window = MainWindow(autosave_folder=tmp_path / "autosave")
+    qtbot.addWidget(window)
+
+    class Screen:
+        def availableGeometry(self) -> QRect:  # noqa: N802 (Qt's name)
+            return QRect(0, 0, *screen)
+
+    monkeypatch.setattr(window, "screen", Screen)
+    window.resize_for_screen()
+    assert bool(window.windowState() & Qt.WindowState.WindowMaximized) == maximised
+    assert (window.width(), window.height()) == size
