@@ -253,16 +253,19 @@ class SolutionsTable(QTableView):
         header = self.horizontalHeader()
         metrics = self.fontMetrics()
         texts = model.texts()
+        changed = False
         for column in range(model.columnCount()):
             key = (model.headerData(column, Qt.Orientation.Horizontal),
                    tuple(metrics.horizontalAdvance(row[column]) for row in texts))
             if self._measured.get(column) == key:
                 continue
             self._measured[column] = key
+            changed = True
             self._content_widths[column] = self.sizeHintForColumn(column)
             header.resizeSection(column, max(self._content_widths[column],
                                              header.sectionSizeHint(column)))
-        self._fit_headers()
+        if changed:  # an edit that changes only digits measures nothing again
+            self._fit_headers()
 
     def natural_width(self, narrow: bool) -> int:
         """Width [px] of all columns with the long symbols whole or broken."""
@@ -351,7 +354,7 @@ class SolutionsTable(QTableView):
     def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802 (Qt's name)
         super().resizeEvent(event)
         self._place_overlays()
-        if self._content_widths:
+        if self._content_widths and event.size().width() != event.oldSize().width():
             self._fit_headers()
 
     def _place_overlays(self) -> None:
