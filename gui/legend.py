@@ -14,17 +14,25 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import pyqtgraph as pg
+from numpy.typing import NDArray
 from pyqtgraph.graphicsItems.ScatterPlotItem import drawSymbol
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QFont, QFontMetricsF, QPainter
 from PySide6.QtWidgets import QGraphicsItem, QSizePolicy, QStyleOptionGraphicsItem, QWidget
+
+FloatArray = NDArray[np.float64]
 
 SAMPLE_WIDTH = 20.0
 """Width [px] of an entry's sample: a line across it, a marker at its middle."""
 
 SAMPLE_GAP = 6.0
 """Room [px] between an entry's sample and its name."""
+
+CORNERS = ((0, 1), (1, 1), (0, 0), (1, 0))
+"""Where an anchored legend may sit, in order of preference: lower left, lower
+right, upper left, upper right (x: 0 left, 1 right; y: 0 top, 1 bottom)."""
 
 
 class LegendEntry:
@@ -77,6 +85,9 @@ class Legend(pg.GraphicsWidgetAnchor, pg.GraphicsWidget):
         self.row_height = max(self.metrics.height(), 12.0) + row_gap
         self.column_gap = column_gap
         self.margin = margin
+        self.corner = (1 if offset[0] <= 0 else 0, 1 if offset[1] <= 0 else 0) \
+            if offset is not None else (0, 1)
+        self.dragged = False
         self._cells: list[tuple[QPointF, LegendEntry]] = []
         self.lay_out()
 
@@ -113,9 +124,42 @@ class Legend(pg.GraphicsWidgetAnchor, pg.GraphicsWidget):
         """Put the legend on ``parent``, anchored at ``offset`` from its corner."""
         super().setParentItem(parent)
         if self.offset is not None:
-            dx, dy = self.offset
-            corner = (1 if dx <= 0 else 0, 1 if dy <= 0 else 0)
-            self.anchor(itemPos=corner, parentPos=corner, offset=self.offset)
+            self._anchor_at(self.corner)
+
+    def _anchor_at(self, corner: tuple[int, int]) -> None:
+        """Anchor the legend's ``corner`` (x: 0 left, 1 right; y: 0 top, 1 bottom)
+        to the parent's same corner, ``offset`` in from it."""
+        assert self.offset is not None
+        gap_x, gap_y = abs(self.offset[0]), abs(self.offset[1])
+        self.corner = corner
+        self.anchor(itemPos=corner, parentPos=corner,
+                    offset=(-gap_x if corner[0] else gap_x, -gap_y if corner[1] else gap_y))
+
+    def keep_clear(self, view: pg.ViewBox) -> None:
+        """Move an anchored legend to the corner of ``view`` where it hides the
+        fewest of the drawn points (its own corner when that is as good), so
+        that it stays off the data; not once the user has dragged it."""
+        if self.offset is None or self.dragged or not self.items:
+            return
+        xs, ys = drawn_points(view, exclude=self)
+        width, height = self.size().width(), self.size().height()
+        room_x, room_y = view.width(), view.height()
+        if xs.size == 0 or room_x <= width or room_y <= height:
+            return
+        to_view = view.childTransform()  # data → the view's own pixels
+        px = to_view.m11() * xs + to_view.m21() * ys + to_view.m31()
+        py = to_view.m12() * xs + to_view.m22() * ys + to_view.m32()
+        gap_x, gap_y = abs(self.offset[0]), abs(self.offset[1])
+
+        def hidden(corner: tuple[int, int]) -> int:
+            left = room_x - width - gap_x if corner[0] else gap_x
+            top = room_y - height - gap_y if corner[1] else gap_y
+            inside = (px >= left) & (px <= left + width) & (py >= top) & (py <= top + height)
+            return int(np.count_nonzero(inside))
+
+        best = min(CORNERS, key=lambda c: (hidden(c), c != self.corner, CORNERS.index(c)))
+        if best != self.corner:
+            self._anchor_at(best)
 
     # Layout and painting ---------------------------------------------------------
     def cell_width(self) -> float:
@@ -178,6 +222,7 @@ class Legend(pg.GraphicsWidgetAnchor, pg.GraphicsWidget):
     def mouseDragEvent(self, event: Any) -> None:  # noqa: N802 (pyqtgraph's name)
         if self.offset is not None and event.button() == Qt.MouseButton.LeftButton:
             event.accept()
+            self.dragged = True  # where the user puts it, it stays
             self.autoAnchor(self.pos() + (event.pos() - event.lastPos()))
 
 
@@ -211,3 +256,27 @@ def add_legend(plot: pg.PlotItem, columns: int) -> Legend:
     legend.setParentItem(plot.vb)
     plot.legend = legend
     return legend
+
+
+def drawn_points(view: pg.ViewBox, exclude: object = None) -> tuple[FloatArray, FloatArray]:
+    """The points [data units] of the visible items in ``view`` that have data
+    (curves, markers, lines), with the midpoint of each pair of neighbours, so
+    that a line's long segment counts as well as its ends."""
+    xs: list[FloatArray] = []
+    ys: list[FloatArray] = []
+    for item in view.addedItems:
+        if item is exclude or not item.isVisible() or not hasattr(item, "getData"):
+            continue
+        data = item.getData()
+        if not isinstance(data, tuple) or len(data) != 2 or data[0] is None:
+            continue
+        x, y = (np.asarray(a, dtype=float).ravel() for a in data)
+        if x.size != y.size or x.size == 0:
+            continue
+        xs += [x, (x[1:] + x[:-1]) / 2.0]
+        ys += [y, (y[1:] + y[:-1]) / 2.0]
+    if not xs:
+        return np.zeros(0), np.zeros(0)
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    keep = np.isfinite(x) & np.isfinite(y)
+    return x[keep], y[keep]

@@ -20,7 +20,7 @@ from typing import cast
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
-from PySide6.QtCore import QEvent, QObject, QPoint, QRect, Qt
+from PySide6.QtCore import QEvent, QObject, QPoint, QRect, Qt, QTimer
 from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QPen, QResizeEvent
 from PySide6.QtWidgets import QGridLayout, QHBoxLayout, QLabel, QSplitter, QVBoxLayout, QWidget
 
@@ -159,6 +159,14 @@ class TrajectoryPanel(QWidget):
         self.numbers_box, self.numbers = self._build_numbers()
         for plot in (self.top, self.side):
             cache_plot_furniture(plot.getPlotItem())
+        # The legend moves to the top view's emptiest corner once the view has
+        # taken its new range and data (after the paint that shows them).
+        self._clear_legend = QTimer(self)
+        self._clear_legend.setSingleShot(True)
+        self._clear_legend.setInterval(0)
+        top_view = self.top.getViewBox()
+        self._clear_legend.timeout.connect(lambda: self.legend.keep_clear(top_view))
+        top_view.sigTransformChanged.connect(self._clear_legend.start)
 
         self.splitter = QSplitter(Qt.Orientation.Vertical)
         self.splitter.addWidget(self.top)
@@ -314,6 +322,7 @@ class TrajectoryPanel(QWidget):
         self._show_numbers()
         self._show_title()
         settle(self.top, self.side)
+        self._clear_legend.start()
 
     # What to show ------------------------------------------------------------
     def _selected_solution(self, result: Result) -> int | None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pyqtgraph as pg
 import pytest
+from PySide6.QtCore import QPointF
 from PySide6.QtGui import QColor, QImage, QPainter
 
 from otm.gui.legend import SAMPLE_WIDTH, Legend, add_legend
@@ -93,3 +94,38 @@ def test_each_sample_is_drawn_in_its_items_pen_and_a_hidden_item_is_left_out() -
 
     assert (255, 0, 0) in colours_in_row(0)
     assert (0, 0, 255) not in colours_in_row(1)
+
+
+def test_an_anchored_legend_moves_to_the_corner_that_hides_no_data(
+        plot: pg.PlotWidget, qtbot: object) -> None:
+    from PySide6.QtWidgets import QApplication
+
+    from otm.gui.legend import drawn_points
+
+    item = plot.getPlotItem()
+    legend = add_legend(item, columns=1)
+    # A cloud of points filling the lower left quarter of the view, named in the legend.
+    xs = [x / 4 for x in range(21) for _ in range(21)]
+    ys = [y / 4 for _ in range(21) for y in range(21)]
+    plot.plot(xs, ys, pen=None, symbol="o", name="survey points")
+    item.vb.setRange(xRange=(0, 10), yRange=(0, 10), padding=0)
+    plot.show()
+    qtbot.waitExposed(plot)  # type: ignore[attr-defined]
+    QApplication.processEvents()
+    assert legend.corner == (0, 1)  # lower left, over the points
+
+    legend.keep_clear(item.vb)
+    QApplication.processEvents()
+    assert legend.corner == (1, 1)  # lower right: the first corner with nothing under it
+    box = legend.mapRectToItem(item.vb, legend.boundingRect())
+    to_view = item.vb.childTransform()
+    px, py = drawn_points(item.vb, exclude=legend)
+    under = [(x, y) for x, y in zip(px, py, strict=True)
+             if box.contains(to_view.map(QPointF(float(x), float(y))))]
+    assert under == []
+
+    legend.dragged = True  # put where the user wants it: left alone
+    item.vb.setRange(xRange=(-10, 0), yRange=(0, 10), padding=0)
+    QApplication.processEvents()
+    legend.keep_clear(item.vb)
+    assert legend.corner == (1, 1)
