@@ -10,7 +10,10 @@ each one undoable step of the whole case.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QSignalBlocker, QTimer
+import contextlib
+import threading
+
+from PySide6.QtCore import QObject, QSignalBlocker, QTimer, Signal
 from PySide6.QtWidgets import (
     QComboBox,
     QHBoxLayout,
@@ -37,6 +40,39 @@ from .labels import ElidedLabel
 SUMMARY_DELAY_MS = 150
 """How long after an edit the other occupants are solved for the summary [ms]:
 typing in a cell solves the shown occupant at once, the others once it pauses."""
+
+
+class _Relay(QObject):
+    """Brings the other occupants' results from the worker thread that solved
+    them to the GUI thread. One for the application, never deleted: a worker
+    may still report after its bar is gone (its window closed)."""
+
+    done = Signal(object, object, object)  # the bar, the whole case, the results
+
+
+_relay: _Relay | None = None
+
+
+def _the_relay() -> _Relay:
+    global _relay  # made once, on the GUI thread
+    if _relay is None:
+        _relay = _Relay()
+    return _relay
+
+
+def occupant_results(whole: Case, shown: tuple[int, Result] | None) -> list[Result | str]:
+    """Each occupant's result, or why it has none (its first problem); ``shown``:
+    the index and result of an occupant solved already."""
+    out: list[Result | str] = []
+    for i in range(occupant_count(whole)):
+        if shown is not None and i == shown[0]:
+            out.append(shown[1])
+            continue
+        try:
+            out.append(solve(for_occupant(whole, i)))
+        except CaseError as exc:
+            out.append(f"{exc.problems[0].where}: {exc.problems[0].message}")
+    return out
 
 
 class OccupantBar(QWidget):
@@ -81,6 +117,8 @@ class OccupantBar(QWidget):
         self._timer.setInterval(SUMMARY_DELAY_MS)
         self._timer.timeout.connect(self.update_summary)
         self._summarised: Case | None = None
+        self._relay = _the_relay()
+        self._relay.done.connect(self._on_results)
 
         self.combo.currentIndexChanged.connect(self._on_combo_changed)
         self.name_edit.returnPressed.connect(self.rename)
@@ -135,23 +173,22 @@ class OccupantBar(QWidget):
                                      f"Rename occupant {occupant_label(whole, index)}")
 
     # The summary ------------------------------------------------------------------
+    def _shown(self) -> tuple[int, Result] | None:
+        """The shown occupant's index and result, if it is solved."""
+        document = self.document
+        result = document.result
+        if result is not None and result.case is document.case:
+            return document.occupant, result
+        return None
+
     def results(self) -> list[Result | str]:
-        """Each occupant's result, or why it has none (its first problem)."""
-        whole, document = self.document.whole_case, self.document
-        out: list[Result | str] = []
-        for i in range(occupant_count(whole)):
-            shown = document.result
-            if i == document.occupant and shown is not None and shown.case is document.case:
-                out.append(shown)
-                continue
-            try:
-                out.append(solve(for_occupant(whole, i)))
-            except CaseError as exc:
-                out.append(f"{exc.problems[0].where}: {exc.problems[0].message}")
-        return out
+        """Each occupant's result, or why it has none (its first problem), solved here."""
+        return occupant_results(self.document.whole_case, self._shown())
 
     def update_summary(self) -> None:
-        """One line per occupant: its solutions' roll numbers and times, or its problem."""
+        """One line per occupant: its solutions' roll numbers and times, or its
+        problem. The other occupants are solved on a worker thread; the line
+        follows when they are (a newer case's request supersedes it)."""
         whole = self.document.whole_case
         # The line is the same whichever occupant is shown: choosing another solves nothing.
         if self._summarised == whole and (self.summary.full_text() or not whole.others):
@@ -161,8 +198,22 @@ class OccupantBar(QWidget):
         if not whole.others:
             self.summary.set_full_text("")
             return
+        shown, relay = self._shown(), self._relay
+
+        def work() -> None:
+            results = occupant_results(whole, shown)
+            with contextlib.suppress(RuntimeError):  # the application is closing
+                relay.done.emit(self, whole, results)
+
+        threading.Thread(target=work, name="otm-occupants", daemon=True).start()
+
+    def _on_results(self, bar: object, whole: Case, results: list[Result | str]) -> None:
+        if bar is self and whole is self._summarised:  # not superseded by a newer case
+            self._show_summary(whole, results)
+
+    def _show_summary(self, whole: Case, results: list[Result | str]) -> None:
         short, full = [], []
-        for i, got in enumerate(self.results()):
+        for i, got in enumerate(results):
             name = occupant_label(whole, i)
             if isinstance(got, str):
                 short.append(f"{name} has a problem")

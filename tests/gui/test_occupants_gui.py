@@ -216,11 +216,37 @@ def test_choosing_another_occupant_solves_nothing_more_for_the_summary(qtbot, wi
 
     bar = window.occupants
     bar.update_summary()
+    qtbot.waitUntil(lambda: "2L" in bar.summary.full_text())
     line = bar.summary.full_text()
     calls: list[object] = []
     real = occupant_bar.solve
     monkeypatch.setattr(occupant_bar, "solve", lambda case: calls.append(case) or real(case))
     choose(qtbot, window, 1)
     bar.update_summary()
+    qtbot.wait(50)  # a worker, had one been started, would have solved by now
     assert calls == []
     assert bar.summary.full_text() == line
+
+
+def test_the_other_occupants_are_solved_off_the_windows_thread(qtbot, window, monkeypatch):
+    """The summary's solves of the occupants not shown run on a worker thread,
+    and the line of the latest case is the one shown."""
+    import threading
+
+    import otm.gui.occupant_bar as occupant_bar
+    from otm.core.model.edit import set_field
+
+    bar = window.occupants
+    qtbot.waitUntil(lambda: "2L" in bar.summary.full_text())
+    threads: list[str] = []
+    real = occupant_bar.solve
+    monkeypatch.setattr(occupant_bar, "solve",
+                        lambda case: threads.append(threading.current_thread().name)
+                        or real(case))
+    doc = window.document
+    doc.edit(set_field(doc.case, "rest.x", doc.case.rest.x - 1.0), "rest x")
+    bar.update_summary()
+    qtbot.waitUntil(lambda: bool(threads), timeout=10_000)
+    assert threading.main_thread().name not in threads
+    assert set(threads) == {"otm-occupants"}
+    qtbot.waitUntil(lambda: "2L" in bar.summary.full_text(), timeout=10_000)
