@@ -155,7 +155,7 @@ class MainWindow(QMainWindow):
         self._on_problems_changed(self.document.problems)
         if self.document.result is not None:
             self._on_result_changed(self.document.result)
-        self._select_first_solution()
+        self._select_first_solution_when_solved()
         self.autosave_folder = autosave_folder or default_folder()
         self.autosaver = Autosaver(self.document, self.autosave_folder, parent=self)
         self.setAcceptDrops(True)
@@ -382,6 +382,15 @@ class MainWindow(QMainWindow):
     def _on_problems_changed(self, problems: list) -> None:
         self._show_status()
 
+    def _select_first_solution_when_solved(self) -> None:
+        """Select the first solution of the case just opened now, or when its
+        solve (on the worker thread) brings it."""
+        result = self.document.result
+        if result is not None and result.case is self.document.case:
+            self._select_first_solution()
+        else:
+            self._select_on_result = True
+
     def _select_first_solution(self) -> None:
         """Select the first solution (its row, star and cursor), as the
         trajectory shows it, when a case is opened and nothing is selected."""
@@ -461,7 +470,7 @@ class MainWindow(QMainWindow):
         if view is not None:
             view.tools.stop_calibration()
         self.document.replace_case(case, path, problems, kept_run, scene)
-        self._select_first_solution()
+        self._select_first_solution_when_solved()
 
     def new_file(self) -> None:
         if self._confirm_discard():

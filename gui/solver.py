@@ -130,8 +130,12 @@ class Solver(QObject):
 
     def waits(self) -> bool:
         """Whether the next request waits for its solve: its solve is expected
-        within ``wait``."""
-        return self.wait > 0 and self._typical <= self.wait
+        within ``wait``. The first solve is not waited for (unless ``wait`` is
+        infinite): it pays the session's first-call costs, so it takes longer
+        than a frame, and the window it opens builds its views meanwhile."""
+        if math.isinf(self.wait):
+            return True
+        return self.wait > 0 and self._solved > 0 and self._typical <= self.wait
 
     def request(self, case: Case) -> None:
         """Solve ``case``; any earlier request still running is superseded."""

@@ -711,3 +711,21 @@ def test_a_workbook_that_is_no_case_is_still_refused(window, tmp_path):
     assert not window.open_path(path)
     assert "cannot be opened" in window.last_error.text()
     assert window.windowTitle() == title
+
+
+def test_the_first_solution_is_selected_when_the_start_solve_comes_later(qtbot, tmp_path,
+                                                                         monkeypatch):
+    """On a machine where the example's first solve comes after the window is
+    built (the first solve is never waited for), Solution 1 is still selected:
+    its row, its star and the trajectory."""
+    import otm.gui.solver
+
+    monkeypatch.setattr(otm.gui.solver, "DEFAULT_WAIT", otm.gui.solver.FRAME)
+    window = MainWindow(autosave_folder=tmp_path / "autosave")
+    qtbot.addWidget(window)
+    window.show()
+    assert window.document.result is None  # being solved on the worker thread
+    qtbot.waitUntil(lambda: window.selection.solution == 0, timeout=10_000)
+    rows = window.solutions.selectionModel().selectedRows()
+    assert [r.row() for r in rows] == [0]
+    assert window.trajectory.title.text().startswith("Solution 1 at 1.95 rolls")

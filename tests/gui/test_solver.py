@@ -155,9 +155,10 @@ def test_the_thread_choice_follows_the_solves_timed_by_its_clock(qtbot, example_
 
     def solve(case) -> None:
         solver.request(case)
-        qtbot.waitUntil(lambda: results and results[-1] is case, timeout=10_000)
+        qtbot.waitUntil(lambda: bool(results) and results[-1] is case, timeout=10_000)
 
-    solve(cases[0])  # the first solve is not counted (first-call costs)
+    assert not solver.waits()  # the first solve is not waited for ...
+    solve(cases[0])  # ... nor counted (first-call costs)
     assert solver.typical == 0.0
     assert solver.waits()
     solve(cases[1])
