@@ -31,16 +31,22 @@ from the values a spreadsheet program saved with them. Every problem names
 the sheet and the cell (``Templates!C7``), and all of them come in one
 :class:`~otm.core.model.case.CaseError`.
 
-This module gathers the public names of four: :mod:`otm.core.files.workbook_layout`
+This module gathers the public names of five: :mod:`otm.core.files.workbook_layout`
 (the sheets' names, the limits and the Case sheet's keys),
 :mod:`otm.core.files.workbook_write` (writing), :mod:`otm.core.files.workbook_open` (opening an
-untrusted file) and :mod:`otm.core.files.workbook_read` (reading OTM's workbook and a
-colleague's Table 1); :mod:`otm.core.files.workbook_run` holds the kept run's sheets.
+untrusted file), :mod:`otm.core.files.workbook_document` (reading OTM's workbook as a
+case and its kept run) and :mod:`otm.core.files.workbook_import` (a colleague's Table 1
+into an open case). Those readers share :mod:`otm.core.files.workbook_cells` (a cell's
+number, text and unit), :mod:`otm.core.files.workbook_table` (a sheet laid out like
+Table 1) and :mod:`otm.core.files.workbook_case_sheet` (the Case sheet's rows);
+:mod:`otm.core.files.workbook_run` holds the kept run's sheets.
 """
 
 from __future__ import annotations
 
 from .version import program_version
+from .workbook_document import read_workbook, read_workbook_document, read_workbook_for_editing
+from .workbook_import import import_templates, read_templates
 from .workbook_layout import (
     HEADER_ROW,
     HEADER_SCAN_ROWS,
@@ -64,14 +70,7 @@ from .workbook_open import (
     MAX_SHARED_STRINGS,
     MAX_SHEET_ROWS,
     MAX_UNPACKED_BYTES,
-)
-from .workbook_read import (
     WORKBOOK_SUFFIXES,
-    import_templates,
-    read_templates,
-    read_workbook,
-    read_workbook_document,
-    read_workbook_for_editing,
 )
 from .workbook_write import (
     MAX_CURVE_ROWS,

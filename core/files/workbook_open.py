@@ -33,6 +33,10 @@ MAX_UNPACKED_BYTES = 256 * 2**20
 MAX_MEMBERS = 5_000
 """Most members a workbook's zip archive may have."""
 
+WORKBOOK_SUFFIXES = (".xlsx", ".xlsm", ".xls", ".ods")
+"""Suffixes of the files read as workbooks: an .xls or .ods one is refused with a
+message that says to save it as .xlsx."""
+
 
 _OLE_MAGIC = b"\xd0\xcf\x11\xe0\xa1\xb1\x1a\xe1"
 _DTD_MARKERS = tuple((m, m.encode(enc)) for m in ("<!DOCTYPE", "<!ENTITY")

@@ -22,7 +22,7 @@ import pytest
 from openpyxl.chart import ScatterChart
 
 from otm.core import Case, CaseError, load_case, read_case, save_case, solve
-from otm.core.files import casefile, workbook, workbook_open, workbook_read
+from otm.core.files import casefile, workbook, workbook_cells, workbook_open
 from otm.core.files.casefile import case_digest, case_to_dict, format_case, read_example
 from otm.core.files.tables import SOLUTION_COLUMNS, template_columns
 from otm.core.files.workbook import (
@@ -804,6 +804,6 @@ def test_unit_table_agrees_with_the_case_units() -> None:
     for name in ("us", "si"):
         system = unit_system(name)
         label = system.label("length")
-        assert workbook_read._unit_factor("length", label) == system.factor("length")
-        assert workbook_read._unit_factor("roll", "roll #") == system.factor("roll")
-        assert workbook_read._unit_factor("angle", "deg") == system.factor("angle")
+        assert workbook_cells._unit_factor("length", label) == system.factor("length")
+        assert workbook_cells._unit_factor("roll", "roll #") == system.factor("roll")
+        assert workbook_cells._unit_factor("angle", "deg") == system.factor("angle")
