@@ -45,8 +45,6 @@ _FIELD_NAMES = {"ds": "Δs", "x": "x", "y": "y", "roll": "roll", "yaw": "yaw",
 _OPTIONAL: Final = ("drag_factor",)
 """Template columns a sheet may leave out, and whose cells may be blank (the
 interval's drag factor: blank is the case's)."""
-_WEAK_WORDS = {"distance", "arc", "segment"}
-"""Names that may mean Δs, or a cumulative distance: a column named Δs wins over them."""
 _FIELD_WORDS: dict[str, Field] = {
     "δs": "ds", "ds": "ds", "distance": "ds", "delta s": "ds", "deltas": "ds", "arc": "ds",
     "δ s": "ds",
