@@ -326,7 +326,7 @@ class MainWindow(QMainWindow):
                      self.solutions_dock, self.trajectory_dock):
             view.addAction(dock.toggleViewAction())
         view.addSeparator()
-        view.addAction(self.plots.baseline_action)
+        view.addAction(self.plots.overlays.baseline_action)
 
         help_menu = bar.addMenu("&Help")
         help_menu.addAction(self._action("How the &Model Works", self.show_model_help,
@@ -340,7 +340,7 @@ class MainWindow(QMainWindow):
         shown = (run, self.document.run_out_of_date)
         if shown != self._bands_shown:
             self._bands_shown = shown
-            self.plots.show_uncertainty(run, out_of_date=shown[1])
+            self.plots.overlays.show_uncertainty(run, out_of_date=shown[1])
 
     # Document state ------------------------------------------------------------
     def _update_title(self, *_: object) -> None:

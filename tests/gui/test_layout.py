@@ -10,7 +10,7 @@ from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QApplication
 
 from otm.gui.main_window import MainWindow
-from otm.gui.plots import PLOT_NAMES
+from otm.gui.plot_look import PLOT_NAMES
 from otm.gui.uncertainty_inputs import INPUT_COLUMN, INPUTS
 
 SIZES = [(1366, 768), (1920, 1080)]

@@ -433,11 +433,11 @@ def test_a_monte_carlo_run_draws_bands_on_the_plots(window, qtbot):
     with qtbot.waitSignal(panel.result_ready, timeout=60_000):
         panel.run_button.click()
     assert panel.last_result is not None
-    assert window.plots.uncertainty_result is panel.last_result
-    shown = [b for b in window.plots.uncertainty_bands["longitudinal"] if b.isVisible()]
+    assert window.plots.overlays.uncertainty_result is panel.last_result
+    shown = [b for b in window.plots.overlays.uncertainty_bands["longitudinal"] if b.isVisible()]
     assert len(shown) == len(panel.last_result.clusters)
     view = window.menuBar().actions()[2].menu()
-    assert window.plots.baseline_action in view.actions()
+    assert window.plots.overlays.baseline_action in view.actions()
     assert window.uncertainty_dock.toggleViewAction() in view.actions()
 
 
@@ -455,19 +455,19 @@ def test_a_saved_run_comes_back_with_the_case(window, qtbot, tmp_path):
     clusters = len(panel.last_result.clusters)
     window.new_file()
     assert panel.last_result is None
-    assert window.plots.uncertainty_result is None
+    assert window.plots.overlays.uncertainty_result is None
     assert window.open_path(path)
     run = panel.last_result
     assert run is not None
     assert (run.draws, run.seed) == (200, 11)
     assert not panel.out_of_date
-    assert window.plots.uncertainty_result is run
-    shown = [b for b in window.plots.uncertainty_bands["lateral"] if b.isVisible()]
+    assert window.plots.overlays.uncertainty_result is run
+    shown = [b for b in window.plots.overlays.uncertainty_bands["lateral"] if b.isVisible()]
     assert len(shown) == clusters
     case = window.document.case
     window.document.edit(edit.set_field(case, "rest.y", case.rest.y + 1.0), "rest y")
     legend = window.plots.legends["longitudinal"]
-    assert "out of date" in legend.getLabel(window.plots.uncertainty_legend_samples[
+    assert "out of date" in legend.getLabel(window.plots.overlays.uncertainty_legend_samples[
         "longitudinal"]).text
 
 
@@ -529,7 +529,7 @@ def test_at_start_the_first_solution_is_selected_with_its_cursor(window):
     assert window.selection.solution == 0
     rows = window.solutions.selectionModel().selectedRows()
     assert [r.row() for r in rows] == [0]
-    assert window.plots.cursor_roll_number() == pytest.approx(
+    assert window.plots.selection_view.roll_number() == pytest.approx(
         abs(window.document.result.solutions[0].roll_number), abs=1e-3)
 
 
@@ -628,7 +628,7 @@ def test_the_hidden_panels_are_built_when_first_shown(window, tmp_path):
     window.document.edit(edit.set_field(case, "rest.y", case.rest.y + 1.0), "rest y")
     assert not window._uncertainty.is_built
     label = window.plots.legends["longitudinal"].getLabel(
-        window.plots.uncertainty_legend_samples["longitudinal"])
+        window.plots.overlays.uncertainty_legend_samples["longitudinal"])
     assert label is not None
     assert "out of date" in label.text
 

@@ -15,7 +15,8 @@ from PySide6.QtWidgets import QApplication
 
 from otm.core.model import edit
 from otm.core.model.units import FOOT
-from otm.gui.plots import PLOT_NAMES, PlotsPanel
+from otm.gui.plot_look import PLOT_NAMES
+from otm.gui.plots import PlotsPanel
 
 
 @pytest.fixture
@@ -87,7 +88,7 @@ def test_two_solution_markers_at_the_solutions_roll_numbers(panel, document):
     solutions = document.result.solutions
     assert len(solutions) == 2
     for name, attr in (("longitudinal", "rest_x"), ("lateral", "rest_y")):
-        x, y = panel.solution_markers[name].getData()
+        x, y = panel.selection_view.stars[name].getData()
         np.testing.assert_allclose(x, [1.946, 3.653], atol=5e-4)  # Table 2, θ (roll #)
         np.testing.assert_allclose(y, [getattr(s, attr) / FOOT for s in solutions])
     x, y = panel.candidate_markers["longitudinal"].getData()
@@ -105,24 +106,25 @@ def test_clicking_a_solution_marker_selects_it_and_moves_every_cursor(qtbot, pan
     assert selection.solution == 1
     assert selection.time == pytest.approx(second.t)
     for name in PLOT_NAMES:
-        assert panel.cursors[name].value() == pytest.approx(abs(second.roll_number), abs=1e-3)
-    assert panel.cursor_roll_number() == pytest.approx(3.653, abs=5e-4)
-    sizes = [p.size() for p in panel.solution_markers["longitudinal"].points()]
+        assert panel.selection_view.lines[name].value() == pytest.approx(
+            abs(second.roll_number), abs=1e-3)
+    assert panel.selection_view.roll_number() == pytest.approx(3.653, abs=5e-4)
+    sizes = [p.size() for p in panel.selection_view.stars["longitudinal"].points()]
     assert sizes[1] > sizes[0]  # the selected one is highlighted in the other plot too
 
 
 def test_a_selection_made_elsewhere_moves_every_cursor(panel, document, selection):
-    assert panel.cursor_roll_number() is None
+    assert panel.selection_view.roll_number() is None
     first = document.result.solutions[0]
     selection.select_solution(0, first.t)
     for name in PLOT_NAMES:
-        assert panel.cursors[name].value() == pytest.approx(1.946, abs=5e-4)
-    sizes = [p.size() for p in panel.solution_markers["lateral"].points()]
+        assert panel.selection_view.lines[name].value() == pytest.approx(1.946, abs=5e-4)
+    sizes = [p.size() for p in panel.selection_view.stars["lateral"].points()]
     assert sizes[0] > sizes[1]
     selection.clear()
-    sizes = [p.size() for p in panel.solution_markers["lateral"].points()]
+    sizes = [p.size() for p in panel.selection_view.stars["lateral"].points()]
     assert sizes[0] == sizes[1]
-    assert panel.cursor_roll_number() is None
+    assert panel.selection_view.roll_number() is None
 
 
 def test_dragging_the_cursor_sets_the_selection_time(qtbot, panel, document, selection):
@@ -130,7 +132,7 @@ def test_dragging_the_cursor_sets_the_selection_time(qtbot, panel, document, sel
     roll = np.abs(curves.roll_number)
     selection.select_solution(0, document.result.solutions[0].t)
     widget = panel.plots["yaw"]
-    start = _widget_pos(panel, "yaw", panel.cursors["yaw"].value(), -100.0)
+    start = _widget_pos(panel, "yaw", panel.selection_view.lines["yaw"].value(), -100.0)
     end = _widget_pos(panel, "yaw", 2.5, -100.0)
     none, left = Qt.MouseButton.NoButton, Qt.MouseButton.LeftButton
     _mouse(widget, QEvent.Type.MouseMove, start, none)
@@ -140,16 +142,16 @@ def test_dragging_the_cursor_sets_the_selection_time(qtbot, panel, document, sel
         qtbot.wait(20)
         _mouse(widget, QEvent.Type.MouseMove, start + (end - start) * (k / 5), left)
     _mouse(widget, QEvent.Type.MouseButtonRelease, end, none)
-    dragged = panel.cursors["yaw"].value()
+    dragged = panel.selection_view.lines["yaw"].value()
     assert dragged == pytest.approx(2.5, abs=0.02)
     assert selection.solution is None  # a cursor, no longer a solution
     assert selection.time == pytest.approx(np.interp(dragged, roll, curves.t), abs=1e-9)
     for name in PLOT_NAMES:
-        assert panel.cursors[name].value() == pytest.approx(dragged)
+        assert panel.selection_view.lines[name].value() == pytest.approx(dragged)
     # Setting a cursor's value (the keyboard, a script) does the same.
-    panel.cursors["lateral"].setValue(3.0)
+    panel.selection_view.lines["lateral"].setValue(3.0)
     assert selection.time == pytest.approx(np.interp(3.0, roll, curves.t))
-    assert panel.cursors["roll_rate"].value() == pytest.approx(3.0)
+    assert panel.selection_view.lines["roll_rate"].value() == pytest.approx(3.0)
 
 
 def test_x_axes_are_linked(panel):
@@ -183,7 +185,7 @@ def test_an_edit_that_changes_the_result_updates_the_plots(qtbot, panel, documen
     assert [s.t for s in result.solutions] != old_solutions
     _, y = _data(panel.curves["longitudinal"]["rest"])
     np.testing.assert_allclose(y, (case.rest.x + 3.0) / FOOT)
-    sx, sy = panel.solution_markers["longitudinal"].getData()
+    sx, sy = panel.selection_view.stars["longitudinal"].getData()
     np.testing.assert_allclose(sx, [abs(s.roll_number) for s in result.solutions])
     np.testing.assert_allclose(sy, [s.rest_x / FOOT for s in result.solutions])
     cx, _ = panel.candidate_markers["longitudinal"].getData()
@@ -206,7 +208,7 @@ def test_hovering_reads_the_values_at_that_roll_number(qtbot, panel, document):
     roll = np.abs(curves.roll_number)
     widget = panel.plots["longitudinal"]
     qtbot.mouseMove(widget.viewport(), _widget_pos(panel, "longitudinal", 2.0, 100.0))
-    text = panel.readout.text()
+    text = panel.selection_view.readout.text()
     shown = float(text.split("roll ", 1)[1].split()[0])
     assert shown == pytest.approx(2.0, abs=0.02)
     i = int(np.argmin(np.abs(roll - shown)))
@@ -221,8 +223,9 @@ def test_clicking_an_empty_place_puts_the_cursor_there(qtbot, panel, document, s
     qtbot.mouseMove(widget.viewport(), pos)
     qtbot.mouseClick(widget.viewport(), Qt.MouseButton.LeftButton, pos=pos)
     assert selection.solution is None
-    assert panel.cursor_roll_number() == pytest.approx(1.25, abs=0.02)
-    assert panel.cursors["lateral"].value() == pytest.approx(panel.cursor_roll_number())
+    assert panel.selection_view.roll_number() == pytest.approx(1.25, abs=0.02)
+    assert panel.selection_view.lines["lateral"].value() == pytest.approx(
+        panel.selection_view.roll_number())
 
 
 # Ranges ---------------------------------------------------------------------------
@@ -389,19 +392,19 @@ def test_each_solution_window_is_shaded_on_the_rest_plots(qtbot, panel, document
     windows = [sorted((abs(s.window_start_roll_number), abs(s.window_end_roll_number)))
                for s in document.result.solutions]
     for name in ("longitudinal", "lateral"):
-        bands = panel.window_bands[name]
+        bands = panel.overlays.window_bands[name]
         assert [list(b.getRegion()) for b in bands] == windows
         assert all(b in panel.plots[name].getPlotItem().items for b in bands)
     # A point of rest no ejection reaches: no solution, no window left behind.
     _edit(qtbot, document, edit.set_field(document.case, "rest.x",
                                           document.case.rest.x + 500 * FOOT))
     assert document.result.solutions == ()
-    assert panel.window_bands["longitudinal"] == []
+    assert panel.overlays.window_bands["longitudinal"] == []
 
 
 # The project's words and menus -----------------------------------------------------
 def test_a_star_says_which_solution_it_is_in_the_case_units(panel, document):
-    stars = panel.solution_markers["longitudinal"]
+    stars = panel.selection_view.stars["longitudinal"]
     tip = stars.opts["tip"]
     x, y = _data(stars)
     text = tip(x=x[1], y=y[1], data=stars.data["data"][1])

@@ -180,7 +180,7 @@ def test_a_long_solve_makes_the_plots_and_the_problem_list_say_so(qtbot, example
     for widget in (plots, editor):
         qtbot.addWidget(widget)
         widget.show()
-    plots.busy_delay = 0
+    plots.stale_mark.busy_delay = 0
     assert editor.status_label.text() == "No problems."
     assert plots.stale_mark.isHidden()
 

@@ -1,5 +1,5 @@
 """The Monte Carlo panel (otm.gui.uncertainty_panel) and the plots' Monte Carlo
-bands and longitudinal-only baseline (otm.gui.plots), against the paper case.
+bands and longitudinal-only baseline (otm.gui.rest_overlays), against the paper case.
 
 The paper case is in US units: its uncertainty block is in feet and degrees
 (interfaces.md §3), and so is every number the panel shows and writes.
@@ -287,9 +287,9 @@ def test_progress_and_cancel_do_not_change_the_result(example_case):
 
 # The plots: Monte Carlo bands and the longitudinal-only baseline --------------------
 def test_one_band_per_cluster_on_both_por_plots_and_none_removes_them(plots, mc_result):
-    plots.show_uncertainty(mc_result)
+    plots.overlays.show_uncertainty(mc_result)
     for name in ("longitudinal", "lateral"):
-        bands = plots.uncertainty_bands[name]
+        bands = plots.overlays.uncertainty_bands[name]
         assert len(bands) == len(mc_result.clusters) >= 2
         items = plots.plots[name].getPlotItem().items
         assert all(b in items for b in bands)
@@ -297,50 +297,52 @@ def test_one_band_per_cluster_on_both_por_plots_and_none_removes_them(plots, mc_
             p = cluster.percentiles["roll_number"]
             assert band.getRegion() == pytest.approx(sorted((abs(p.p05), abs(p.p95))))
             assert not band.movable
-        labels = [lab.toPlainText() for lab in plots.uncertainty_labels[name]]
+        labels = [lab.toPlainText() for lab in plots.overlays.uncertainty_labels[name]]
         best = max(mc_result.clusters, key=lambda c: c.probability)
         assert f"{100 * best.probability:.0f}%" in labels
-        assert plots.legends[name].getLabel(plots.uncertainty_legend_samples[name]) is not None
-    assert plots.uncertainty_bands["longitudinal"][0].getRegion()[0] < PAPER_ROLLS[0]
-    plots.show_uncertainty(None)
+        sample = plots.overlays.uncertainty_legend_samples[name]
+        assert plots.legends[name].getLabel(sample) is not None
+    assert plots.overlays.uncertainty_bands["longitudinal"][0].getRegion()[0] < PAPER_ROLLS[0]
+    plots.overlays.show_uncertainty(None)
     for name in ("longitudinal", "lateral"):
-        assert plots.uncertainty_bands[name] == []
+        assert plots.overlays.uncertainty_bands[name] == []
         items = plots.plots[name].getPlotItem().items
         # The solutions' own windows stay; no Monte Carlo band does.
         assert not any(type(i).__name__ == "LinearRegionItem"
-                       and i not in plots.window_bands[name] for i in items)
-        assert plots.legends[name].getLabel(plots.uncertainty_legend_samples[name]) is None
+                       and i not in plots.overlays.window_bands[name] for i in items)
+        sample = plots.overlays.uncertainty_legend_samples[name]
+        assert plots.legends[name].getLabel(sample) is None
 
 
 def test_the_baseline_toggle_shows_the_longitudinal_candidates_and_bands(qtbot, plots,
                                                                          document):
     result = document.result
-    assert not plots.baseline_markers.isVisible()
-    qtbot.mouseClick(plots.baseline_toggle, Qt.MouseButton.LeftButton)
-    assert plots.baseline_visible
-    assert plots.baseline_action.isChecked()
-    x, y = plots.baseline_markers.getData()
+    assert not plots.overlays.baseline_markers.isVisible()
+    qtbot.mouseClick(plots.overlays.baseline_toggle, Qt.MouseButton.LeftButton)
+    assert plots.overlays.baseline_visible
+    assert plots.overlays.baseline_action.isChecked()
+    x, y = plots.overlays.baseline_markers.getData()
     assert len(x) == 14
     np.testing.assert_allclose(sorted(x), sorted(abs(c.roll_number)
                                                  for c in result.longitudinal_candidates))
     np.testing.assert_allclose(y, document.case.rest.x / FOOT)
-    assert plots.baseline_markers.isVisible()
-    bands = plots.baseline_bands
+    assert plots.overlays.baseline_markers.isVisible()
+    bands = plots.overlays.baseline_bands
     assert len(bands) == 7
     assert all(b.isVisible() for b in bands)
     assert all(b in plots.plots["longitudinal"].getPlotItem().items for b in bands)
     assert not any(b in plots.plots["lateral"].getPlotItem().items for b in bands)
-    assert plots.baseline_label.full_text() == (
+    assert plots.overlays.baseline_label.full_text() == (
         "longitudinal-only: 14 candidates in 7 bands; with lateral matching: 2 solutions")
-    assert plots.baseline_label.isVisible()
+    assert plots.overlays.baseline_label.isVisible()
     legend = plots.legends["longitudinal"]
-    assert legend.getLabel(plots.baseline_markers).text == "longitudinal-only"
-    plots.baseline_action.setChecked(False)  # a menu's action does the same
-    assert not plots.baseline_toggle.isChecked()
-    assert not plots.baseline_markers.isVisible()
+    assert legend.getLabel(plots.overlays.baseline_markers).text == "longitudinal-only"
+    plots.overlays.baseline_action.setChecked(False)  # a menu's action does the same
+    assert not plots.overlays.baseline_toggle.isChecked()
+    assert not plots.overlays.baseline_markers.isVisible()
     assert not any(b.isVisible() for b in bands)
-    assert plots.baseline_label.isHidden()
-    assert legend.getLabel(plots.baseline_markers) is None
+    assert plots.overlays.baseline_label.isHidden()
+    assert legend.getLabel(plots.overlays.baseline_markers) is None
 
 
 # Keeping the run with the case ------------------------------------------------------
