@@ -276,7 +276,7 @@ def validate(case: Case) -> list[Problem]:
             return False
         limit = limits.FIELD_LIMITS.get(key or where) if row is None else \
             limits.TEMPLATE_LIMITS.get(fld or "")
-        if limit is not None and limits.outside(limit, value):
+        if limit is not None and limits.beyond(limit, float(value)):
             problems.append(Problem(where, _beyond(shown, limit, value, quantity), row, fld))
             return False
         return True
@@ -441,7 +441,7 @@ def _valid_ds(temps: tuple[Template, ...], i: int, problems: list[Problem], need
 def _validate_roll(case: Case, problems: list[Problem], shown: UnitSystem) -> None:
     """The limits on what the templates imply together (:mod:`otm.core.model.limits`):
     their spacing, the roll distance and the roll time."""
-    if limits.outside(limits.FIELD_LIMITS["vehicle.drag_factor"], case.vehicle.drag_factor):
+    if limits.beyond(limits.FIELD_LIMITS["vehicle.drag_factor"], case.vehicle.drag_factor):
         return
     xy = case.path_input == "xy"
     lead_name = "x" if xy else "ds"

@@ -178,6 +178,15 @@ TEMPLATE_LIMITS: Final[dict[str, Limit]] = {
 """The limit of each field of a template."""
 
 
+def beyond(limit: Limit, value: float) -> bool:
+    """Whether the one number ``value`` [SI] breaks ``limit`` (NaN does): as
+    :func:`outside`, without an array's cost (validation asks it some ninety
+    times a case, on every edit)."""
+    if not abs(value) <= limit.largest:  # written so that NaN is beyond
+        return True
+    return limit.least is not None and value < limit.least
+
+
 def outside(limit: Limit, value: ArrayLike) -> NDArray[np.bool_]:
     """Where ``value`` [SI] breaks ``limit`` (NaN counts as outside)."""
     v = np.asarray(value, dtype=float)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -137,3 +138,14 @@ def test_a_limit_shown_rounded_is_itself_accepted(units: str) -> None:
     typed = float(shown.replace(",", ""))
     assert system.to_si(typed, "length") <= limits.MAX_ROLL_DISTANCE
     assert system.to_si(typed, "length") > 0.99 * limits.MAX_ROLL_DISTANCE
+
+
+def test_one_number_is_judged_as_an_array_of_them_is() -> None:
+    """limits.beyond (one number, what validation asks) agrees with limits.outside
+    (arrays, what the Monte Carlo asks) on every limit, NaN and ±inf included."""
+    values = [0.0, -0.0, 1e-3, 0.0099, 0.01, 4.99, 5.0, 5.0001, 2000.0, 2000.5, -2000.5,
+              1e308, -1e308, math.inf, -math.inf, math.nan, -36000.0, 36000.1]
+    every = [*limits.FIELD_LIMITS.values(), *limits.TEMPLATE_LIMITS.values()]
+    for limit in every:
+        expected = limits.outside(limit, values).tolist()
+        assert [limits.beyond(limit, v) for v in values] == expected, limit
