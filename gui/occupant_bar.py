@@ -13,7 +13,7 @@ from __future__ import annotations
 import contextlib
 import threading
 
-from PySide6.QtCore import QObject, QSignalBlocker, QTimer, Signal
+from PySide6.QtCore import QSignalBlocker, QTimer
 from PySide6.QtWidgets import (
     QComboBox,
     QHBoxLayout,
@@ -36,28 +36,11 @@ from otm.core.model.occupants import (
 
 from .document import Document
 from .labels import ElidedLabel
+from .relay import relay
 
 SUMMARY_DELAY_MS = 150
 """How long after an edit the other occupants are solved for the summary [ms]:
 typing in a cell solves the shown occupant at once, the others once it pauses."""
-
-
-class _Relay(QObject):
-    """Brings the other occupants' results from the worker thread that solved
-    them to the GUI thread. One for the application, never deleted: a worker
-    may still report after its bar is gone (its window closed)."""
-
-    done = Signal(object, object, object)  # the bar, the whole case, the results
-
-
-_relay: _Relay | None = None
-
-
-def _the_relay() -> _Relay:
-    global _relay  # made once, on the GUI thread
-    if _relay is None:
-        _relay = _Relay()
-    return _relay
 
 
 def occupant_results(whole: Case, shown: tuple[int, Result] | None) -> list[Result | str]:
@@ -117,7 +100,8 @@ class OccupantBar(QWidget):
         self._timer.setInterval(SUMMARY_DELAY_MS)
         self._timer.timeout.connect(self.update_summary)
         self._summarised: Case | None = None
-        self._relay = _the_relay()
+        # (bar, whole case, results) from the worker that solved the other occupants
+        self._relay = relay("occupant summary")
         self._relay.done.connect(self._on_results)
 
         self.combo.currentIndexChanged.connect(self._on_combo_changed)
@@ -198,16 +182,17 @@ class OccupantBar(QWidget):
         if not whole.others:
             self.summary.set_full_text("")
             return
-        shown, relay = self._shown(), self._relay
+        shown, summary_relay = self._shown(), self._relay
 
         def work() -> None:
             results = occupant_results(whole, shown)
             with contextlib.suppress(RuntimeError):  # the application is closing
-                relay.done.emit(self, whole, results)
+                summary_relay.done.emit((self, whole, results))
 
         threading.Thread(target=work, name="otm-occupants", daemon=True).start()
 
-    def _on_results(self, bar: object, whole: Case, results: list[Result | str]) -> None:
+    def _on_results(self, done: tuple[object, Case, list[Result | str]]) -> None:
+        bar, whole, results = done
         if bar is self and whole is self._summarised:  # not superseded by a newer case
             self._show_summary(whole, results)
 

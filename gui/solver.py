@@ -26,6 +26,8 @@ from PySide6.QtCore import QObject, Signal
 
 from otm.core import Case, CaseError, Problem, solve
 
+from .relay import relay
+
 FRAME = 0.016
 """One frame [s]: how long an edit waits for its solve in the application."""
 
@@ -71,24 +73,6 @@ def _raise_in(thread_id: int, exception: type[BaseException] | None) -> None:
     set_async(thread_id, ctypes.py_object() if exception is None else exception)
 
 
-class _Relay(QObject):
-    """Brings a finished job back to the GUI thread. One for the whole
-    application, never deleted: a worker thread may still report after the
-    Solver that started it was deleted (its window closed)."""
-
-    done = Signal(object)
-
-
-_relay: _Relay | None = None
-
-
-def _the_relay() -> _Relay:
-    global _relay  # made once, on the GUI thread
-    if _relay is None:
-        _relay = _Relay()
-    return _relay
-
-
 class Solver(QObject):
     """Solves cases on request; ``finished(case, result)`` or ``failed(case, problems)``
     for the latest request only; ``busy_changed(bool)`` when a solve starts to run
@@ -115,7 +99,7 @@ class Solver(QObject):
         self._job: _Job | None = None
         self._pending: Case | None = None
         self._busy = False
-        self._relay = _the_relay()
+        self._relay = relay("solve")  # a finished job, back on the GUI thread
         self._relay.done.connect(self._on_done)
 
     @property
