@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import (
     QColor,
@@ -29,13 +30,15 @@ from .typeset import (
     TICK,
     Block,
     Canvas,
-    FloatArray,
     Ink,
     TextLine,
     fonts,
     parse_runs,
     wrap,
 )
+
+FloatArray = NDArray[np.float64]
+
 
 # Charts ----------------------------------------------------------------------
 LABEL = SMALL.but(bold=True, size=7.5)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 import platform
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Final
 
 import numpy as np
 from PySide6 import __version__ as pyside_version
@@ -16,9 +16,7 @@ from otm.core.files.tables import (
 
 from .section_parts import plural
 from .typeset import (
-    AUTHORS,
     H2,
-    PAPER_TITLE,
     PROGRAM,
     Anchor,
     Block,
@@ -30,6 +28,10 @@ from .typeset import (
 
 if TYPE_CHECKING:
     from .sections import Report
+
+AUTHORS: Final = "C. B. Hovey, M. L. Kaplan, R. L. Piziali"
+PAPER_TITLE: Final = ("Occupant Trajectory Model using Case-Specific Accident Reconstruction "
+                      "Data for Vehicle Position, Roll, and Yaw")
 
 
 def _window_text(report: Report) -> str:

@@ -15,7 +15,7 @@ from otm.core.files.tables import (
 )
 from otm.core.model.result import Ejection
 
-from .charts import Chart, Series
+from .charts import Chart, FloatArray, Series
 from .section_parts import near_misses
 from .typeset import (
     DASH,
@@ -25,7 +25,6 @@ from .typeset import (
     Anchor,
     Block,
     Col,
-    FloatArray,
     Ink,
     PageBreak,
     Paragraph,

@@ -13,8 +13,6 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any, Final, Literal
 
-import numpy as np
-from numpy.typing import NDArray
 from PySide6.QtCore import QMarginsF, QPointF, QRectF, Qt
 from PySide6.QtGui import (
     QColor,
@@ -31,7 +29,6 @@ from PySide6.QtWidgets import QApplication
 
 from ..paper import PAPERS
 
-FloatArray = NDArray[np.float64]
 Align = Literal["left", "right", "center"]
 
 PAGE_SIZES: Final = {"letter": QPageSize.PageSizeId.Letter, "a4": QPageSize.PageSizeId.A4}
@@ -40,9 +37,6 @@ MARGIN: Final = 43.2
 """Page margin on every side [pt] (0.6 in): inside what every printer can print."""
 
 PROGRAM: Final = "OTM — Occupant Trajectory Model"
-AUTHORS: Final = "C. B. Hovey, M. L. Kaplan, R. L. Piziali"
-PAPER_TITLE: Final = ("Occupant Trajectory Model using Case-Specific Accident Reconstruction "
-                      "Data for Vehicle Position, Roll, and Yaw")
 
 TEXT_SCALE: Final = 10.0
 """Font pixels per point: text is set at ten times its size under a 1/10 scale,
