@@ -17,10 +17,12 @@ The report computes no physics. Its numbers come from the
 :class:`~otm.core.model.result.Result` and are shown with the column specifications of
 :mod:`otm.core.files.tables` (headers, units, decimals) in the case's units.
 
-The package: :mod:`.typeset` (fonts, text, blocks, pagination),
-:mod:`.charts` (the plots), :mod:`.sections` (:class:`Report` and what it
-says, from the summary to Table 2), :mod:`.scene_views` (the views of each
-solution), :mod:`.monte_carlo`, :mod:`.method` (the method and the audit),
+The package: :mod:`.styles` (fonts and text styles), :mod:`.text` (marked-up
+runs and wrapping), :mod:`.canvas` (inks and drawing in points), :mod:`.blocks`
+and :mod:`.table` (the blocks of the flow), :mod:`.pages` (paper, margins,
+pagination), :mod:`.charts` (the plots), :mod:`.sections` (:class:`Report` and
+what it says, from the summary to Table 2), :mod:`.scene_views` (the views of
+each solution), :mod:`.monte_carlo`, :mod:`.method` (the method and the audit),
 :mod:`.section_parts` (what they share) and :mod:`.output` (PDF, printing,
 preview).
 """
@@ -38,8 +40,10 @@ from .output import (
     print_report,
     write_pdf,
 )
+from .pages import MARGIN, page_layout
 from .sections import Report
-from .typeset import BODY, MARGIN, fonts, page_layout, parse_runs, wrap
+from .styles import BODY, fonts
+from .text import parse_runs, wrap
 
 __all__ = [
     "BODY", "MARGIN", "PAPERS", "Report", "ReportPreviewDialog", "default_paper", "fonts",

@@ -21,21 +21,10 @@ from PySide6.QtGui import (
 
 from otm.core.files.tables import format_number
 
-from .typeset import (
-    CAPTION,
-    FRAME,
-    GRID,
-    LEGEND,
-    SMALL,
-    TICK,
-    Block,
-    Canvas,
-    Ink,
-    TextLine,
-    fonts,
-    parse_runs,
-    wrap,
-)
+from .blocks import Block
+from .canvas import GRID, Canvas, Ink
+from .styles import CAPTION, FRAME, LEGEND, SMALL, TICK, fonts
+from .text import TextLine, parse_runs, wrap
 
 FloatArray = NDArray[np.float64]
 

@@ -14,17 +14,11 @@ from otm.core.files.tables import (
     format_number,
 )
 
+from .blocks import Anchor, Block, Paragraph, heading
+from .pages import PROGRAM
 from .section_parts import plural
-from .typeset import (
-    H2,
-    PROGRAM,
-    Anchor,
-    Block,
-    Col,
-    Paragraph,
-    Table,
-    heading,
-)
+from .styles import H2
+from .table import Col, Table
 
 if TYPE_CHECKING:
     from .sections import Report

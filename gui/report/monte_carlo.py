@@ -11,18 +11,11 @@ import numpy as np
 from otm.core.model.occupants import occupant_label
 from otm.core.model.units import Quantity
 
+from .blocks import Anchor, Block, PageBreak, Paragraph, heading
+from .canvas import Ink
 from .charts import Chart, Mark, Series
 from .section_parts import MC_DRAWS, MC_SEED
-from .typeset import (
-    Anchor,
-    Block,
-    Col,
-    Ink,
-    PageBreak,
-    Paragraph,
-    Table,
-    heading,
-)
+from .table import Col, Table
 
 if TYPE_CHECKING:
     from .sections import Report

@@ -16,8 +16,9 @@ from typing import TYPE_CHECKING
 
 from otm.core.files.tables import format_number
 
+from .blocks import Anchor, Block, PageBreak, Paragraph, Row, heading
 from .scene_views import ejection_page
-from .typeset import Anchor, Block, PageBreak, Paragraph, Row, Table, heading
+from .table import Table
 
 if TYPE_CHECKING:
     from .sections import Report

@@ -21,8 +21,9 @@ from otm.core.files.casefile import write_atomic
 from otm.core.model.scene import Scene
 
 from ..paper import PAPERS, default_paper
+from .pages import MARGIN, PAGE_SIZES, PROGRAM, page_layout
 from .sections import Report
-from .typeset import MARGIN, PAGE_SIZES, PROGRAM, ensure_app, page_layout
+from .styles import ensure_app
 
 
 # Output ----------------------------------------------------------------------

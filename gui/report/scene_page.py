@@ -17,19 +17,10 @@ from otm.core.files.tables import format_number
 from otm.core.model.scene import Scene, Underlay
 from otm.core.model.scene_edit import template_positions
 
+from .blocks import Anchor, Block, PageBreak, Paragraph, heading
+from .canvas import THIN_GREY, Canvas, Ink
 from .charts import Chart, Series
-from .typeset import (
-    THIN_GREY,
-    Anchor,
-    Block,
-    Canvas,
-    Col,
-    Ink,
-    PageBreak,
-    Paragraph,
-    Table,
-    heading,
-)
+from .table import Col, Table
 
 if TYPE_CHECKING:
     from .sections import Report

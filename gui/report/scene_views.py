@@ -15,23 +15,12 @@ from otm.core.files.tables import (
 )
 from otm.core.model.result import Ejection
 
+from .blocks import Anchor, Block, PageBreak, Paragraph, Row, heading
+from .canvas import DASH, SOLID, THIN_GREY, Ink
 from .charts import Chart, FloatArray, Series
 from .section_parts import near_misses
-from .typeset import (
-    DASH,
-    H2,
-    SOLID,
-    THIN_GREY,
-    Anchor,
-    Block,
-    Col,
-    Ink,
-    PageBreak,
-    Paragraph,
-    Row,
-    Table,
-    heading,
-)
+from .styles import H2
+from .table import Col, Table
 
 if TYPE_CHECKING:
     from .sections import Report

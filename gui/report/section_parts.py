@@ -9,10 +9,7 @@ from typing import TYPE_CHECKING, Final
 
 from otm.core.model.result import Minimum
 
-from .typeset import (
-    Col,
-    Table,
-)
+from .table import Col, Table
 
 if TYPE_CHECKING:
     from .sections import Report

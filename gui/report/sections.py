@@ -40,45 +40,19 @@ from otm.core.model.result import Ejection, Minimum
 from otm.core.model.scene import Scene
 from otm.core.model.units import Quantity, UnitSystem, tidy, unit_system
 
+from .blocks import Anchor, Block, Contents, PageBreak, Paragraph, Row, heading
+from .canvas import DASH, DASH_DOT, DOT, SOLID, THIN_GREY, Canvas, Ink
 from .charts import Chart, Mark, Series, Span
 from .method import audit_section, method_section
 from .monte_carlo import uncertainty_section
 from .occupants import occupant_section
+from .pages import PROGRAM, PageSet, page_layout, paginate
 from .scene_page import scene_section
 from .scene_views import views_section
 from .section_parts import near_misses, plural, side_by_side
-from .typeset import (
-    DASH,
-    DASH_DOT,
-    DOT,
-    FRAME,
-    H2,
-    MONO,
-    PROGRAM,
-    SMALL,
-    SOLID,
-    THIN_GREY,
-    TITLE,
-    Anchor,
-    Block,
-    Canvas,
-    Col,
-    Contents,
-    Ink,
-    PageBreak,
-    PageSet,
-    Paragraph,
-    Row,
-    Style,
-    Table,
-    ensure_app,
-    fonts,
-    heading,
-    page_layout,
-    paginate,
-    parse_runs,
-    wrap,
-)
+from .styles import FRAME, H2, MONO, SMALL, TITLE, Style, ensure_app, fonts
+from .table import Col, Table
+from .text import parse_runs, wrap
 
 
 def exact_text(value: float) -> str:

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QRectF
 
+from otm.gui.report.canvas import Ink
 from otm.gui.report.charts import LABEL, MARK, Chart, Mark, Series, fonts
-from otm.gui.report.typeset import Ink
 
 
 @pytest.fixture(autouse=True)
