@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import (
     QColor,
@@ -20,22 +21,13 @@ from PySide6.QtGui import (
 
 from otm.core.files.tables import format_number
 
-from .typeset import (
-    CAPTION,
-    FRAME,
-    GRID,
-    LEGEND,
-    SMALL,
-    TICK,
-    Block,
-    Canvas,
-    FloatArray,
-    Ink,
-    TextLine,
-    fonts,
-    parse_runs,
-    wrap,
-)
+from .blocks import Block
+from .canvas import GRID, Canvas, Ink
+from .styles import CAPTION, FRAME, LEGEND, SMALL, TICK, fonts
+from .text import TextLine, parse_runs, wrap
+
+FloatArray = NDArray[np.float64]
+
 
 # Charts ----------------------------------------------------------------------
 LABEL = SMALL.but(bold=True, size=7.5)
