@@ -24,7 +24,7 @@ def check_blocks(case: Case, source: str) -> None:
     """Raise CaseError (naming ``source``) if any occupant's uncertainty block,
     its own keys with the shared ones, cannot be drawn from. A problem of an
     occupant's own key is named by its place in the file (``occupants[1].uncertainty.…``)."""
-    from otm.core.analysis.uncertainty import specs_of
+    from otm.core.analysis.uncertainty_specs import specs_of
 
     for i in range(occupant_count(case)):
         view = for_occupant(case, i)

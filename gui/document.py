@@ -32,7 +32,7 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from otm.core import Case, CaseDocument, Problem, Result, validate
-from otm.core.analysis.uncertainty import UncertaintyResult
+from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.files.saved_run import is_current
 from otm.core.model.edit import get_field, set_field
 from otm.core.model.occupants import (

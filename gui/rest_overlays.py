@@ -15,7 +15,8 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QCheckBox, QHBoxLayout, QSizePolicy
 
 from otm.core import Result
-from otm.core.analysis.uncertainty import UncertaintyResult, baseline_candidates
+from otm.core.analysis.longitudinal_baseline import baseline_candidates
+from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.model.units import UnitSystem
 
 from .labels import ElidedLabel

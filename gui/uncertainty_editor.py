@@ -4,7 +4,7 @@ as a table, one row per uncertain input.
 Each row says which input varies, its distribution and the distribution's
 parameters, in the case's units (feet or metres, degrees, roll numbers;
 docs/case-file.md). Every change is one undoable :meth:`Document.edit` of
-the whole block; an entry :func:`otm.core.analysis.uncertainty.specs_of`
+the whole block; an entry :func:`otm.core.analysis.uncertainty_specs.specs_of`
 rejects is shown red with its message under the table.
 
 The inputs the block may name, their entries and conversions are in
@@ -33,7 +33,7 @@ from PySide6.QtWidgets import (
 )
 
 from otm.core import Case, Problem
-from otm.core.analysis.uncertainty import DISTRIBUTIONS, EXAMPLE_UNCERTAINTY
+from otm.core.analysis.uncertainty_specs import DISTRIBUTIONS, EXAMPLE_UNCERTAINTY
 from otm.core.model.units import Quantity, UnitSystem
 
 from .document import Document
@@ -206,7 +206,7 @@ class DistributionEditor(QWidget):
         self._commit(block, f"remove {key}")
 
     def use_example_block(self) -> None:
-        """Replace the block by :data:`otm.core.analysis.uncertainty.EXAMPLE_UNCERTAINTY`."""
+        """Replace the block by :data:`otm.core.analysis.uncertainty_specs.EXAMPLE_UNCERTAINTY`."""
         block = {k: dict(v) for k, v in EXAMPLE_UNCERTAINTY.items()}
         self._commit(block, "use the example block")
 

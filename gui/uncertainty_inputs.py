@@ -19,9 +19,7 @@ from PySide6.QtWidgets import (
 )
 
 from otm.core import Case, CaseError, Problem
-from otm.core.analysis.uncertainty import (
-    specs_of,
-)
+from otm.core.analysis.uncertainty_specs import specs_of
 from otm.core.files.casefile import read_example
 from otm.core.model.edit import get_field
 from otm.core.model.uncertainty_block import key_quantity
@@ -185,7 +183,8 @@ def new_entry(case: Case, key: str, system: UnitSystem) -> dict[str, Any]:
 
 
 def block_problems(case: Case) -> list[Problem]:
-    """What :func:`otm.core.analysis.uncertainty.specs_of` finds wrong with the case's block."""
+    """What :func:`otm.core.analysis.uncertainty_specs.specs_of` finds wrong with the
+    case's block."""
     try:
         specs_of(case)
     except CaseError as error:
@@ -201,7 +200,7 @@ def _example_scene() -> tuple[Any, ...]:
 
 def is_example_scene(case: Case) -> bool:
     """Whether ``case`` is the bundled paper case's scene (its templates and
-    units), so that :data:`otm.core.analysis.uncertainty.EXAMPLE_UNCERTAINTY` fits it."""
+    units), so that :data:`otm.core.analysis.uncertainty_specs.EXAMPLE_UNCERTAINTY` fits it."""
     return (case.templates, case.units, case.path_input) == _example_scene()
 
 

@@ -16,7 +16,7 @@ from PySide6.QtGui import QResizeEvent
 from PySide6.QtWidgets import QFrame, QGroupBox, QScrollArea, QSplitter, QVBoxLayout, QWidget
 
 from otm.core import Case, Result
-from otm.core.analysis.uncertainty import UncertaintyResult
+from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.model.units import UnitSystem
 
 from .document import Document

@@ -31,7 +31,8 @@ from PySide6.QtWidgets import (
 )
 
 from otm.core import Result
-from otm.core.analysis.uncertainty import Cluster, UncertaintyResult, baseline_candidates
+from otm.core.analysis.longitudinal_baseline import baseline_candidates
+from otm.core.analysis.run_result import Cluster, UncertaintyResult
 from otm.core.files.saved_run import run_occupant
 from otm.core.files.tables import SOLUTION_COLUMNS, Column, format_number
 from otm.core.model.occupants import occupant_label
@@ -61,7 +62,7 @@ CLUSTER_STATISTICS: Final[tuple[tuple[str, Column], ...]] = (
     ("air_distance_m", SOLUTION_COLUMN_BY_KEY["air_distance"]),
     ("slide_distance_m", SOLUTION_COLUMN_BY_KEY["slide_distance"]),
 )
-"""The clusters table's quantities (otm.core.analysis.uncertainty STATISTICS names) and the
+"""The clusters table's quantities (otm.core.analysis.run_result STATISTICS names) and the
 Table 2 column that says how each is shown (symbol, unit, decimals)."""
 
 

@@ -25,7 +25,9 @@ from PySide6.QtWidgets import (
 )
 
 from otm.core import CaseError
-from otm.core.analysis.uncertainty import Cancelled, UncertaintyResult, run_uncertainty
+from otm.core.analysis.chunked_solve import Cancelled
+from otm.core.analysis.run_result import UncertaintyResult
+from otm.core.analysis.uncertainty import run_uncertainty
 
 from .document import Document
 

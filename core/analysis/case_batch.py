@@ -1,7 +1,7 @@
 """A batch of variants of one case: every number the model reads as an array over
 draws (and templates), and which draws break which rule or limit of a case.
 
-:class:`CaseBatch` is what :mod:`otm.core.analysis.uncertainty` draws and
+:class:`CaseBatch` is what :mod:`otm.core.analysis.case_draws` draws and
 :mod:`otm.core.analysis.batch` solves; :meth:`CaseBatch.problems` and
 :func:`draw_problems` are :func:`otm.core.model.case.validate` and the hard
 limits (:mod:`otm.core.model.limits`) for every draw at once.

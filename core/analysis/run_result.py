@@ -10,12 +10,17 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Final
 
 import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
+
+STATISTICS: Final = ("roll_number", "eject_time_s", "vehicle_speed_mps", "ejection_speed_mps",
+                     "vertical_landing_speed_mps", "air_distance_m", "slide_distance_m")
+"""The quantities summarised per cluster, by their JSON names (SI)."""
 
 
 @dataclass(frozen=True)
@@ -45,7 +50,7 @@ class Cluster:
 
 @dataclass(frozen=True, eq=False)
 class UncertaintyResult:
-    """What :func:`run_uncertainty` gives.
+    """What :func:`otm.core.analysis.uncertainty.run_uncertainty` gives.
 
     draws : number of draws; seed : the seed used (drawn fresh and recorded
     when none was given); no_solution_share : share of draws with no

@@ -37,8 +37,8 @@ from typing import Any, Final
 
 import numpy as np
 
-from ..analysis.run_result import Cluster, Percentiles, UncertaintyResult
-from ..analysis.uncertainty import STATISTICS, cluster_to_json
+from ..analysis.run_output import cluster_to_json
+from ..analysis.run_result import STATISTICS, Cluster, Percentiles, UncertaintyResult
 from ..model.case import Case
 from ..model.case_dict import inputs_digest
 from ..model.occupants import for_occupant, occupant_count

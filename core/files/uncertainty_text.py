@@ -6,13 +6,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from ..analysis.uncertainty import (
-    UncertaintyResult,
-    baseline_candidates,
-    cli_run,
-    uncertainty_report,
-    uncertainty_to_json,
-)
+from ..analysis.longitudinal_baseline import baseline_candidates
+from ..analysis.run_output import uncertainty_report, uncertainty_to_json
+from ..analysis.run_result import UncertaintyResult
+from ..analysis.uncertainty import cli_run
 from ..model.case import Case
 from .jsonout import dumps
 

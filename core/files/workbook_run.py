@@ -23,7 +23,8 @@ from typing import Any, Final
 from openpyxl.styles import Font
 from openpyxl.utils import get_column_letter
 
-from ..analysis.uncertainty import STATISTIC_ROWS, UncertaintyResult
+from ..analysis.run_output import STATISTIC_ROWS
+from ..analysis.run_result import UncertaintyResult
 from ..model.units import UnitSystem
 from .saved_run import RecordError, run_from_dict, run_to_dict
 

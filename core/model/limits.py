@@ -6,7 +6,7 @@ so that no case, however mistyped, makes :func:`otm.core.solve` sample more
 than a bounded number of ejection times, allocate more than a few hundred
 megabytes, or run for more than a few seconds, and so that every number it
 derives stays finite. :func:`otm.core.model.case.validate` applies them to a case and
-:mod:`otm.core.analysis.uncertainty` to each Monte Carlo draw, both through
+:mod:`otm.core.analysis.case_draws` to each Monte Carlo draw, both through
 :func:`template_figures` and the constants here (SI units, radians).
 """
 

@@ -2,7 +2,8 @@
 measures: which unit its numbers are in, and the block re-expressed in other units.
 
 The block is an input of the case, kept in the case's units; the Monte Carlo
-that draws from it is :mod:`otm.core.analysis.uncertainty`.
+that draws from it is :mod:`otm.core.analysis.uncertainty` (its cases drawn by
+:mod:`otm.core.analysis.case_draws`).
 """
 
 from __future__ import annotations

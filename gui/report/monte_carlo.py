@@ -36,7 +36,8 @@ def uncertainty_section(report: Report) -> list[Block]:
     if not case.uncertainty:
         return []
     from otm.core import CaseError
-    from otm.core.analysis.uncertainty import baseline_candidates, run_uncertainty
+    from otm.core.analysis.longitudinal_baseline import baseline_candidates
+    from otm.core.analysis.uncertainty import run_uncertainty
     from otm.core.files.saved_run import run_occupant
 
     head: list[Block] = [PageBreak(), Anchor("uncertainty"),

@@ -3,7 +3,7 @@
     python tests/benchmarks/bench_uncertainty.py [DRAWS]
 
 Target on a 2-core machine: 10,000 draws of the paper case with
-otm.core.analysis.uncertainty.EXAMPLE_UNCERTAINTY in at most 5 s wall time (aim: 2 s),
+otm.core.analysis.uncertainty_specs.EXAMPLE_UNCERTAINTY in at most 5 s wall time (aim: 2 s),
 every draw a full solve in the sense of the model (otm.core.analysis.batch).
 """
 
@@ -19,7 +19,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from otm.core.analysis.batch import BatchModel
-from otm.core.analysis.uncertainty import EXAMPLE_UNCERTAINTY, draw_cases, run_uncertainty
+from otm.core.analysis.case_draws import draw_cases
+from otm.core.analysis.uncertainty import run_uncertainty
+from otm.core.analysis.uncertainty_specs import EXAMPLE_UNCERTAINTY
 from otm.core.files.casefile import read_example
 
 

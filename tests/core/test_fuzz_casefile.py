@@ -18,7 +18,7 @@ from typing import Any
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from otm.core.analysis.uncertainty import EXAMPLE_UNCERTAINTY
+from otm.core.analysis.uncertainty_specs import EXAMPLE_UNCERTAINTY
 from otm.core.files.casefile import case_from_dict
 from otm.core.model import limits
 from otm.gui.cli import EXIT_USER_ERROR, main

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from otm.core import CaseError, solve
-from otm.core.analysis.uncertainty import draw_cases
+from otm.core.analysis.case_draws import draw_cases
 from otm.core.files.casefile import case_from_dict, read_example
 from otm.core.model import limits
 from otm.core.model.units import unit_system

@@ -15,13 +15,11 @@ import pytest
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtWidgets import QLineEdit
 
-from otm.core.analysis.uncertainty import (
-    EXAMPLE_UNCERTAINTY,
-    Cancelled,
-    draw_cases,
-    run_uncertainty,
-    uncertainty_to_json,
-)
+from otm.core.analysis.case_draws import draw_cases
+from otm.core.analysis.chunked_solve import Cancelled
+from otm.core.analysis.run_output import uncertainty_to_json
+from otm.core.analysis.uncertainty import run_uncertainty
+from otm.core.analysis.uncertainty_specs import EXAMPLE_UNCERTAINTY
 from otm.core.files.casefile import read_example
 from otm.core.model import edit
 from otm.core.model.units import FOOT

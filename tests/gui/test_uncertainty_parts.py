@@ -7,7 +7,8 @@ from __future__ import annotations
 import pytest
 from PySide6.QtCore import Qt
 
-from otm.core.analysis.uncertainty import EXAMPLE_UNCERTAINTY, run_uncertainty
+from otm.core.analysis.uncertainty import run_uncertainty
+from otm.core.analysis.uncertainty_specs import EXAMPLE_UNCERTAINTY
 from otm.core.files.casefile import read_example
 from otm.core.model import edit
 from otm.gui.uncertainty_editor import DistributionEditor

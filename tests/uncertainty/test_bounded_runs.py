@@ -14,7 +14,11 @@ import pytest
 
 import otm.core.analysis.uncertainty as unc
 from otm.core import CaseError
-from otm.core.analysis.uncertainty import EXAMPLE_UNCERTAINTY, run_uncertainty, uncertainty_to_json
+from otm.core.analysis.case_draws import draw_cases
+from otm.core.analysis.chunked_solve import CHUNK_DRAWS, CHUNK_SAMPLES, Cancelled, chunk_draws
+from otm.core.analysis.run_output import uncertainty_to_json
+from otm.core.analysis.uncertainty import run_uncertainty
+from otm.core.analysis.uncertainty_specs import EXAMPLE_UNCERTAINTY, specs_of
 from otm.core.files.casefile import case_from_dict, case_to_dict, read_example
 from otm.gui.cli import EXIT_USER_ERROR, main
 
@@ -63,7 +67,7 @@ def test_cancel_stops_between_batches(example, monkeypatch):
         if done >= 20:
             cancel.set()
 
-    with pytest.raises(unc.Cancelled):
+    with pytest.raises(Cancelled):
         run_uncertainty(example, 200, seed=1, workers=1, progress=progress, cancel=cancel)
 
 
@@ -107,17 +111,17 @@ def test_a_bad_block_is_kept_when_the_case_is_read(block, where):
     case, _ = case_from_dict(data, "bad.otm")
     assert case.uncertainty == block
     with pytest.raises(CaseError) as info:
-        unc.specs_of(case)
+        specs_of(case)
     assert [p.where for p in info.value.problems] == [where]
 
 
 def test_a_long_roll_is_solved_in_smaller_chunks(example):
-    batch, _ = unc.draw_cases(example, 10, 1)
-    assert unc.chunk_draws(batch) == unc.CHUNK_DRAWS
+    batch, _ = draw_cases(example, 10, 1)
+    assert chunk_draws(batch) == CHUNK_DRAWS
     longer = dataclasses.replace(example, templates=tuple(
         dataclasses.replace(t, ds=t.ds * 20) for t in example.templates))
     slow = dataclasses.replace(longer, vehicle=dataclasses.replace(longer.vehicle,
                                                                    drag_factor=0.03))
-    long_batch, _ = unc.draw_cases(slow, 10, 1, {"rest.position": {"dist": "normal", "sd": 1}})
+    long_batch, _ = draw_cases(slow, 10, 1, {"rest.position": {"dist": "normal", "sd": 1}})
     # A roll of 113 s: its chunks hold CHUNK_SAMPLES of solve's samples.
-    assert unc.chunk_draws(long_batch) == unc.CHUNK_SAMPLES // 113_447
+    assert chunk_draws(long_batch) == CHUNK_SAMPLES // 113_447

@@ -10,7 +10,9 @@ import numpy as np
 import pytest
 from openpyxl import load_workbook
 
-from otm.core.analysis.uncertainty import STATISTICS, run_uncertainty, uncertainty_to_json
+from otm.core.analysis.run_output import uncertainty_to_json
+from otm.core.analysis.run_result import STATISTICS
+from otm.core.analysis.uncertainty import run_uncertainty
 from otm.core.files.casefile import (
     CaseDocument,
     case_digest,

@@ -11,7 +11,9 @@ import pytest
 
 from otm.core import CaseError, solve
 from otm.core.analysis.batch import BatchModel, CaseBatch, draw_problems
-from otm.core.analysis.uncertainty import EXAMPLE_UNCERTAINTY, draw_cases, run_uncertainty
+from otm.core.analysis.case_draws import draw_cases
+from otm.core.analysis.uncertainty import run_uncertainty
+from otm.core.analysis.uncertainty_specs import EXAMPLE_UNCERTAINTY
 from otm.core.files.casefile import read_example
 from otm.core.model.ejection import EjectionModel
 from otm.core.model.solutions import admissible_windows

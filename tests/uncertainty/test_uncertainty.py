@@ -14,19 +14,16 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import otm.core.analysis.uncertainty as unc
+import otm.core.analysis.chunked_solve as chunked_solve
 from otm.core import CaseError, Template, solve
 from otm.core.analysis.batch import BatchModel, CaseBatch, solve_batch
-from otm.core.analysis.uncertainty import (
-    EXAMPLE_UNCERTAINTY,
-    STATISTICS,
-    baseline_candidates,
-    cluster_solutions,
-    draw_cases,
-    run_uncertainty,
-    uncertainty_report,
-    uncertainty_to_json,
-)
+from otm.core.analysis.case_draws import draw_cases
+from otm.core.analysis.longitudinal_baseline import baseline_candidates
+from otm.core.analysis.run_output import uncertainty_report, uncertainty_to_json
+from otm.core.analysis.run_result import STATISTICS
+from otm.core.analysis.solution_clusters import cluster_solutions
+from otm.core.analysis.uncertainty import run_uncertainty
+from otm.core.analysis.uncertainty_specs import EXAMPLE_UNCERTAINTY, specs_of
 from otm.core.files.casefile import case_from_dict, case_to_dict, read_example
 from otm.core.files.uncertainty_text import run_cli
 from otm.core.model.ejection import EjectionModel
@@ -99,7 +96,7 @@ def test_different_seeds_give_different_draws(example):
 
 def test_result_does_not_depend_on_threads_or_chunks(example, monkeypatch):
     a = run_uncertainty(example, 150, seed=3, workers=1)
-    monkeypatch.setattr(unc, "CHUNK_DRAWS", 37)
+    monkeypatch.setattr(chunked_solve, "CHUNK_DRAWS", 37)
     b = run_uncertainty(example, 150, seed=3, workers=2)
     np.testing.assert_array_equal(a.roll_numbers, b.roll_numbers)
     assert uncertainty_to_json(a) == uncertainty_to_json(b)
@@ -505,5 +502,5 @@ def test_cli_text_and_json(example):
 
 
 def test_example_block_is_valid_for_the_example(case):
-    specs = unc.specs_of(case, EXAMPLE_UNCERTAINTY)
+    specs = specs_of(case, EXAMPLE_UNCERTAINTY)
     assert [s.key for s in specs] == list(EXAMPLE_UNCERTAINTY)
