@@ -20,11 +20,13 @@ The report computes no physics. Its numbers come from the
 The package: :mod:`.styles` (fonts and text styles), :mod:`.text` (marked-up
 runs and wrapping), :mod:`.canvas` (inks and drawing in points), :mod:`.blocks`
 and :mod:`.table` (the blocks of the flow), :mod:`.pages` (paper, margins,
-pagination), :mod:`.charts` (the plots), :mod:`.sections` (:class:`Report` and
-what it says, from the summary to Table 2), :mod:`.scene_views` (the views of
-each solution), :mod:`.monte_carlo`, :mod:`.method` (the method and the audit),
-:mod:`.section_parts` (what they share) and :mod:`.output` (PDF, printing,
-preview).
+pagination), :mod:`.charts` (the plots), :mod:`.document` (:class:`Report` and
+the sections in order), :mod:`.summary`, :mod:`.inputs` (the inputs and
+Table 1), :mod:`.scene_page`, :mod:`.plots` (Figs 3–6), :mod:`.solutions`
+(Table 2), :mod:`.scene_views` (the views of each solution), :mod:`.occupants`
+(each further occupant's part), :mod:`.monte_carlo`, :mod:`.method` (the method
+and the audit), :mod:`.section_parts` (what they share) and :mod:`.output` (PDF,
+printing, preview).
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from __future__ import annotations
 from otm.core.files.version import program_version
 
 from ..paper import PAPERS, default_paper
+from .document import Report
 from .output import (
     ReportPreviewDialog,
     make_printer,
@@ -41,7 +44,6 @@ from .output import (
     write_pdf,
 )
 from .pages import MARGIN, page_layout
-from .sections import Report
 from .styles import BODY, fonts
 from .text import parse_runs, wrap
 

@@ -21,7 +21,7 @@ from .styles import H2
 from .table import Col, Table
 
 if TYPE_CHECKING:
-    from .sections import Report
+    from .document import Report
 
 AUTHORS: Final = "C. B. Hovey, M. L. Kaplan, R. L. Piziali"
 PAPER_TITLE: Final = ("Occupant Trajectory Model using Case-Specific Accident Reconstruction "

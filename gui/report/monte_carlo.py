@@ -18,7 +18,7 @@ from .section_parts import MC_DRAWS, MC_SEED
 from .table import Col, Table
 
 if TYPE_CHECKING:
-    from .sections import Report
+    from .document import Report
 
 
 def uncertainty_section(report: Report) -> list[Block]:

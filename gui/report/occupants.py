@@ -21,7 +21,7 @@ from .scene_views import ejection_page
 from .table import Table
 
 if TYPE_CHECKING:
-    from .sections import Report
+    from .document import Report
 
 
 def occupant_section(report: Report, name: str, solutions: Sequence[Block],

@@ -21,8 +21,8 @@ from otm.core.files.casefile import write_atomic
 from otm.core.model.scene import Scene
 
 from ..paper import PAPERS, default_paper
+from .document import Report
 from .pages import MARGIN, PAGE_SIZES, PROGRAM, page_layout
-from .sections import Report
 from .styles import ensure_app
 
 

@@ -23,7 +23,7 @@ from .charts import Chart, Series
 from .table import Col, Table
 
 if TYPE_CHECKING:
-    from .sections import Report
+    from .document import Report
 
 UNDERLAY_OPACITY_MAX = 0.55
 """The most an underlay's opacity on paper (the drawing over it stays legible)."""

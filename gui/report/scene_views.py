@@ -23,7 +23,7 @@ from .styles import H2
 from .table import Col, Table
 
 if TYPE_CHECKING:
-    from .sections import Report
+    from .document import Report
 
 
 def _outline(report: Report, x: float, y: float, yaw: float) -> tuple[FloatArray, FloatArray]:
