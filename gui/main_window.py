@@ -1,36 +1,28 @@
-"""The main window: menus, docks and the open document.
+"""The main window: one window, one document.
 
 Layout: the four linked plots in the centre, the Scene view in a tab beside
-them; the template table, the case
-parameters and the uncertainty as tabbed docks on the left, the trajectory
-views under them; the solutions table under the plots, as tall as its rows.
-Dock and window geometry are remembered between sessions (QSettings).
+them; the template table, the case parameters and the uncertainty as tabbed
+docks on the left, the trajectory views under them; the solutions table under
+the plots, as tall as its rows. :class:`MainWindow` builds the panels and
+links them to the document; the rest is done by the modules it calls:
+window_layout.py the docks, their sizes and the remembered geometry;
+window_menus.py the menus; window_status.py the title and the status bar;
+help_dialogs.py the Help menu's dialogs.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QByteArray, QMimeData, QSettings, Qt, QTimer
-from PySide6.QtGui import (
-    QAction,
-    QActionGroup,
-    QCloseEvent,
-    QDragEnterEvent,
-    QDropEvent,
-    QKeySequence,
-)
+from PySide6.QtCore import QMimeData, QSettings, Qt, QTimer
+from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import (
     QApplication,
     QDialog,
-    QDialogButtonBox,
-    QDockWidget,
     QFileDialog,
     QMainWindow,
-    QMenu,
     QMessageBox,
     QTabWidget,
-    QTextBrowser,
     QVBoxLayout,
     QWidget,
 )
@@ -39,14 +31,10 @@ from otm.core import Case, CaseError, Problem, Result, save_document, solve, val
 from otm.core.analysis.plausibility import check
 from otm.core.analysis.run_result import UncertaintyResult
 from otm.core.files.casefile import read_document_for_editing, read_example
-from otm.core.files.tables import format_number
-from otm.core.files.text import known_speed_note
-from otm.core.files.version import program_version
 from otm.core.model.edit import new_case
 from otm.core.model.scene import Scene
-from otm.core.model.units import Quantity, unit_system
-from otm.resources import resource
 
+from . import help_dialogs, window_layout
 from .autosave import Autosaver, default_folder
 from .busy import while_painting
 from .document import Document
@@ -55,31 +43,34 @@ from .lazy_panel import LazyPanel
 from .occupant_bar import OccupantBar
 from .paper import PAPERS, paper_for_units
 from .parameters import ParametersPanel
-from .plausibility import WARNING_COLOR, warnings_of
 from .plots import PlotsPanel
-from .scene_dialogs import SceneMenu
 from .scene_view import ScenePanel
 from .selection import Selection
 from .solutions_table import SolutionsTable
 from .template_editor import TemplateEditor
 from .trajectory import TrajectoryPanel
 from .uncertainty_panel import UncertaintyPanel
+from .window_layout import add_dock
+from .window_menus import WindowMenus
+from .window_status import show_status, show_title
 
 CASE_FILTER = "OTM cases (*.otm);;All files (*)"
 OPEN_FILTER = "Cases and workbooks (*.otm *.xlsx);;OTM cases (*.otm);;Excel workbooks (*.xlsx)"
 EXCEL_FILTER = "Excel workbooks (*.xlsx)"
 OPENABLE = (".otm", ".xlsx", ".ods", ".xls")  # the last two: to say "save it as .xlsx"
 RECENT_MAX = 8
-SMALL_SCREEN = (1500, 900)
-"""A screen narrower or lower than this [px] gets the window maximised at first start."""
-MIN_WINDOW = (1280, 700)
-"""The least first-start window [px] the layout is made for."""
-PAPER = ("C. B. Hovey, M. L. Kaplan, R. L. Piziali: Occupant Trajectory Model using "
-         "Case-Specific Accident Reconstruction Data for Vehicle Position, Roll, and Yaw")
+LEFT = Qt.DockWidgetArea.LeftDockWidgetArea
 
 
 class MainWindow(QMainWindow):
-    """One window, one document."""
+    """One window, one document.
+
+    ``menus`` (:class:`~otm.gui.window_menus.WindowMenus`) holds the menus'
+    actions; the window keeps those that panels and scripts reach for
+    (``undo_action``, ``redo_action``, ``example_two_action``, ``scene_menu``,
+    ``recent_menu``, ``paper_actions``). ``last_error`` and ``last_info``: the
+    message box shown last of each kind.
+    """
 
     def __init__(self, case: Case | None = None, path: Path | None = None,
                  autosave_folder: Path | None = None) -> None:
@@ -117,21 +108,17 @@ class MainWindow(QMainWindow):
         selection.currentChanged.connect(self._show_selected_in_scene)
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks
                             | QMainWindow.DockOption.AllowTabbedDocks)
-        self.templates_dock = self._dock("Templates", self.templates,
-                                         Qt.DockWidgetArea.LeftDockWidgetArea)
-        self.trajectory_dock = self._dock("Trajectory", self.trajectory,
-                                          Qt.DockWidgetArea.LeftDockWidgetArea)
-        self.parameters_dock = self._dock("Case", self._parameters,
-                                          Qt.DockWidgetArea.LeftDockWidgetArea)
-        self.uncertainty_dock = self._dock("Uncertainty", self._uncertainty,
-                                           Qt.DockWidgetArea.LeftDockWidgetArea)
+        self.templates_dock = add_dock(self, "Templates", self.templates, LEFT)
+        self.trajectory_dock = add_dock(self, "Trajectory", self.trajectory, LEFT)
+        self.parameters_dock = add_dock(self, "Case", self._parameters, LEFT)
+        self.uncertainty_dock = add_dock(self, "Uncertainty", self._uncertainty, LEFT)
         self.tabifyDockWidget(self.templates_dock, self.parameters_dock)
         self.tabifyDockWidget(self.parameters_dock, self.uncertainty_dock)
         self.templates_dock.raise_()
-        self.solutions_dock = self._dock("Solutions", self.solutions,
-                                         Qt.DockWidgetArea.BottomDockWidgetArea)
+        self.solutions_dock = add_dock(self, "Solutions", self.solutions,
+                                       Qt.DockWidgetArea.BottomDockWidgetArea)
         # The left column runs the window's full height; Table 2 sits under the plots.
-        self.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
+        self.setCorner(Qt.Corner.BottomLeftCorner, LEFT)
         # A column added to Table 1 (the μ column, x, y input's Δs): the left column
         # widens to show it, once the table has refit its columns.
         self.templates.model.modelReset.connect(
@@ -139,7 +126,11 @@ class MainWindow(QMainWindow):
 
         self.status = SteadyLabel()
         self.statusBar().addWidget(self.status, 1)
-        self._build_menus()
+        self.menus = WindowMenus(self)
+        self.undo_action, self.redo_action = self.menus.undo_action, self.menus.redo_action
+        self.example_two_action = self.menus.example_two_action
+        self.scene_menu, self.recent_menu = self.menus.scene_menu, self.menus.recent_menu
+        self.paper_actions = self.menus.paper_actions
 
         self._bands_shown: tuple[object, bool] = (None, False)
         self.document.case_changed.connect(self._on_case_changed_for_uncertainty)
@@ -160,21 +151,9 @@ class MainWindow(QMainWindow):
         self.autosaver = Autosaver(self.document, self.autosave_folder, parent=self)
         self.setAcceptDrops(True)
         self.set_paper(self._paper_choice())
-        self._restore_layout()
+        window_layout.restore_layout(self)
 
-    # Layout ------------------------------------------------------------------
-    def _dock(self, title: str, widget: QWidget, area: Qt.DockWidgetArea) -> QDockWidget:
-        dock = QDockWidget(title, self)
-        dock.setObjectName(f"{title}Dock")
-        dock.setWidget(widget)
-        if isinstance(widget, LazyPanel):
-            widget.build_when_seen(dock)
-        dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
-                         | QDockWidget.DockWidgetFeature.DockWidgetFloatable
-                         | QDockWidget.DockWidgetFeature.DockWidgetClosable)
-        self.addDockWidget(area, dock)
-        return dock
-
+    # Panels ------------------------------------------------------------------
     @property
     def parameters(self) -> ParametersPanel:
         """The Case dock's panel (built if it was not yet)."""
@@ -211,144 +190,20 @@ class MainWindow(QMainWindow):
             rows = [view.currentIndex().row()]
         scene.show_rows([r for r in rows if r < self.templates.model.template_count])
 
-    def _restore_layout(self) -> None:
-        settings = QSettings()
-        geometry = settings.value("window/geometry")
-        state = settings.value("window/state")
-        if isinstance(geometry, QByteArray) and self.restoreGeometry(geometry) \
-                and isinstance(state, QByteArray) and self.restoreState(state):
-            return
-        self.resize_for_screen()
-
+    # Size ----------------------------------------------------------------------
     def resize_for_screen(self) -> None:
-        """A first layout that fits the screen: nine tenths of it, at least
-        MIN_WINDOW and at most 1920×1200; on a screen smaller than SMALL_SCREEN
-        (a 1366×768 laptop) but not than MIN_WINDOW, the whole screen,
-        maximised, since nine tenths of it would leave Table 2 and Figs 5–6 too
-        little room."""
-        screen = self.screen().availableGeometry() if self.screen() else None
-        if screen is None:
-            self.fit_to(1360, 740)
-            return
-        small = screen.width() < SMALL_SCREEN[0] or screen.height() < SMALL_SCREEN[1]
-        if small and screen.width() >= MIN_WINDOW[0] and screen.height() >= MIN_WINDOW[1]:
-            self.fit_to(screen.width(), screen.height())
-            self.move(screen.topLeft())
-            self.setWindowState(self.windowState() | Qt.WindowState.WindowMaximized)
-            return
-        self.fit_to(min(1920, max(MIN_WINDOW[0], int(screen.width() * 0.9))),
-                    min(1200, max(MIN_WINDOW[1], int(screen.height() * 0.9))))
+        """A first layout that fits the screen (see window_layout.py)."""
+        window_layout.resize_for_screen(self)
 
     def fit_to(self, width: int, height: int) -> None:
-        """Resize to ``width``×``height`` [px] and share the room out: the
-        left column as wide as Table 1's columns need (a third of a wide
-        window), the template table tall enough for its rows and Σ, the
-        trajectory under it; Table 2 as tall as its rows; the plots the rest."""
-        self.resize(width, height)
-        left = min(max(575, int(width * 0.33), self.templates.content_width()), 760)
-        self.resizeDocks([self.templates_dock], [left], Qt.Orientation.Horizontal)
-        column = height - self.menuBar().sizeHint().height() - self.statusBar().sizeHint().height()
-        templates = min(self.templates.content_height() + 48,  # dock title and tabs
-                        int(column * 0.68))
-        self.resizeDocks([self.templates_dock, self.trajectory_dock],
-                         [templates, column - templates], Qt.Orientation.Vertical)
-        table = min(self.solutions.content_height() + 24, int(height * 0.3))
-        self.resizeDocks([self.solutions_dock], [table], Qt.Orientation.Vertical)
+        """Resize to ``width``×``height`` [px] and share the room out among
+        the docks and the plots (see window_layout.py)."""
+        window_layout.fit_to(self, width, height)
 
     def _widen_templates_dock(self) -> None:
-        """As wide as every column of Table 1 needs, up to 45 % of the window;
-        never narrower than the user made it."""
-        need = min(self.templates.content_width(), int(self.width() * 0.45))
-        if self.templates_dock.isVisible() and need > self.templates_dock.width():
-            self.resizeDocks([self.templates_dock], [need], Qt.Orientation.Horizontal)
+        window_layout.widen_templates_dock(self)
 
-    def _save_layout(self) -> None:
-        settings = QSettings()
-        settings.setValue("window/geometry", self.saveGeometry())
-        settings.setValue("window/state", self.saveState())
-
-    # Menus -------------------------------------------------------------------
-    def _action(self, text: str, slot: object,
-                shortcut: QKeySequence | QKeySequence.StandardKey | str | None = None,
-                tip: str = "") -> QAction:
-        action = QAction(text, self)
-        if shortcut is not None:
-            action.setShortcut(QKeySequence(shortcut))
-        if tip:
-            action.setStatusTip(tip)
-        action.triggered.connect(slot)
-        return action
-
-    def _build_menus(self) -> None:
-        bar = self.menuBar()
-        file = bar.addMenu("&File")
-        self.new_action = self._action("&New", self.new_file, QKeySequence.StandardKey.New)
-        self.open_action = self._action("&Open…", self.open_file, QKeySequence.StandardKey.Open)
-        self.example_action = self._action("Open &Example", self.open_example,
-                                           tip="The paper's four-roll case")
-        self.example_two_action = self._action(
-            "Open Example with &Two Occupants", lambda: self.open_example("two-occupants"),
-            tip="The paper's rollover with two ejected occupants, 3L and 2L")
-        self.save_action = self._action("&Save", self.save, QKeySequence.StandardKey.Save)
-        self.save_as_action = self._action("Save &As…", self.save_as,
-                                           QKeySequence.StandardKey.SaveAs)
-        self.import_action = self._action("&Import Excel…", self.import_excel,
-                                          tip="A case, or templates laid out like Table 1")
-        self.export_action = self._action("&Export Excel…", self.export_excel,
-                                          tip="Case, templates, solutions and POR curves")
-        self.preview_action = self._action("Print Pre&view…", self.print_preview)
-        self.print_action = self._action("&Print…", self.print_report,
-                                         QKeySequence.StandardKey.Print)
-        self.pdf_action = self._action("Export P&DF…", self.export_pdf)
-        self.paper_menu = QMenu("Report &Paper", self)
-        self.paper_actions = QActionGroup(self)
-        for key, label in (("units", "By the Case's &Units (Letter for US, A4 for SI)"),
-                           ("letter", "US &Letter"), ("a4", "&A4")):
-            action = self.paper_menu.addAction(label)
-            action.setCheckable(True)
-            action.setData(key)
-            self.paper_actions.addAction(action)
-            action.triggered.connect(lambda _=False, k=key: self.set_paper(k))
-        self.quit_action = self._action("&Quit", self.close, QKeySequence.StandardKey.Quit)
-        self.scene_menu = SceneMenu(lambda: self.scene, self)
-        self.recent_menu = QMenu("Open &Recent", self)
-        self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
-        for a in (self.new_action, self.open_action, self.recent_menu, self.example_action,
-                  self.example_two_action, None,
-                  self.save_action, self.save_as_action, None, self.import_action,
-                  self.export_action, self.scene_menu, None, self.preview_action, self.print_action,
-                  self.pdf_action, self.paper_menu, None, self.quit_action):
-            if a is None:
-                file.addSeparator()
-            elif isinstance(a, QMenu):
-                file.addMenu(a)
-            else:
-                file.addAction(a)
-
-        edit = bar.addMenu("&Edit")
-        stack = self.document.undo_stack
-        self.undo_action = stack.createUndoAction(self, "&Undo")
-        self.undo_action.setShortcut(QKeySequence.StandardKey.Undo)
-        self.redo_action = stack.createRedoAction(self, "&Redo")
-        self.redo_action.setShortcuts([QKeySequence("Ctrl+Y"), QKeySequence("Ctrl+Shift+Z")])
-        edit.addAction(self.undo_action)
-        edit.addAction(self.redo_action)
-        edit.addSeparator()
-        for action in self.templates.edit_actions():
-            edit.addAction(action)
-
-        view = bar.addMenu("&View")
-        for dock in (self.templates_dock, self.parameters_dock, self.uncertainty_dock,
-                     self.solutions_dock, self.trajectory_dock):
-            view.addAction(dock.toggleViewAction())
-        view.addSeparator()
-        view.addAction(self.plots.overlays.baseline_action)
-
-        help_menu = bar.addMenu("&Help")
-        help_menu.addAction(self._action("How the &Model Works", self.show_model_help,
-                                         QKeySequence.StandardKey.HelpContents))
-        help_menu.addAction(self._action("&About OTM", self.show_about))
-
+    # Document state ------------------------------------------------------------
     def _on_case_changed_for_uncertainty(self, case: Case) -> None:
         """The case's kept Monte Carlo run as bands on the plots; after an
         edit of the inputs they stay, marked out of date."""
@@ -358,12 +213,8 @@ class MainWindow(QMainWindow):
             self._bands_shown = shown
             self.plots.overlays.show_uncertainty(run, out_of_date=shown[1])
 
-    # Document state ------------------------------------------------------------
     def _update_title(self, *_: object) -> None:
-        case = self.document.case
-        name = self.document.path.name if self.document.path else "unsaved"
-        self.setWindowTitle(f"{case.title or 'Untitled'} — {name}[*] — OTM")
-        self.setWindowModified(self.document.modified)
+        show_title(self)
 
     def _on_occupant_changed(self, _index: int) -> None:
         """Another occupant shown: its first solution is selected once it is solved."""
@@ -382,6 +233,9 @@ class MainWindow(QMainWindow):
     def _on_problems_changed(self, problems: list) -> None:
         self._show_status()
 
+    def _show_status(self) -> None:
+        show_status(self.status, self.document, self.templates.model.problem_text)
+
     def _select_first_solution_when_solved(self) -> None:
         """Select the first solution of the case just opened now, or when its
         solve (on the worker thread) brings it."""
@@ -399,52 +253,17 @@ class MainWindow(QMainWindow):
                 and self.selection.solution is None:
             self.selection.select_solution(0, result.solutions[0].t)
 
-    def _status_style(self, sheet: str) -> None:
-        # Setting even the same sheet again re-polishes the label and lays the
-        # whole window out again, which repaints every view.
-        if self.status.styleSheet() != sheet:
-            self.status.setStyleSheet(sheet)
-
-    def _show_status(self) -> None:
-        problems = self.document.problems
-        result = self.document.result
-        if problems:
-            first = problems[0]
-            more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
-            # In the problem list's words ("template 3, Δs", not "ds").
-            text = self.templates.model.problem_text(first)
-            self.status.setText(f"⚠ {text}{more} — the plots show the last good result.")
-            self._status_style("color: #a00000;")
-            return
-        warnings = warnings_of(self.document)
-        if warnings:
-            more = f" (and {len(warnings) - 1} more)" if len(warnings) > 1 else ""
-            text = self.templates.model.problem_text(warnings[0])
-            self.status.setText(f"⚠ {text}{more} — a warning: the case is solved as "
-                                "it is; check the value.")
-            self._status_style(f"color: {WARNING_COLOR};")
-            return
-        self._status_style("")
-        if not self.document.checked:
-            self.status.setText("Solving the case…")
-            return
-        if result is None:
-            self.status.setText("")
-            return
-        v, units = result.vehicle, unit_system(result.case.units)
-        length = units.label("length")
-
-        def show(value: float, quantity: Quantity, decimals: int = 1) -> str:
-            return format_number(units.from_si(value, quantity), decimals)
-
-        self.status.setText(
-            f"Trip speed {show(v.trip_speed, 'road_speed')} {units.label('road_speed')}"
-            f"{known_speed_note(result)} · "
-            f"roll time {v.roll_time:.2f} s over {show(v.roll_distance, 'length')} {length} · "
-            f"κ = {v.roll_rate_scale:.4f} · the model's path ends at "
-            f"({show(v.path_end_x, 'length')}, {show(v.path_end_y, 'length')}) {length}, "
-            f"the last template is at ({show(v.rest_x, 'length')}, "
-            f"{show(v.rest_y, 'length')}) {length}")
+    def load(self, case: Case, path: Path | None,
+             problems: list[Problem] | None = None,
+             kept_run: UncertaintyResult | None = None, scene: Scene | None = None) -> None:
+        """Show another case (a fresh undo history); ``problems``: a file's own;
+        ``kept_run``: the Monte Carlo run its file keeps; ``scene``: its scene diagram."""
+        self.selection.clear()
+        view = self._scene.built()
+        if view is not None:
+            view.tools.stop_calibration()
+        self.document.replace_case(case, path, problems, kept_run, scene)
+        self._select_first_solution_when_solved()
 
     # Files ---------------------------------------------------------------------
     def _confirm_discard(self) -> bool:
@@ -459,18 +278,6 @@ class MainWindow(QMainWindow):
         if answer == QMessageBox.StandardButton.Save:
             return self.save()
         return answer == QMessageBox.StandardButton.Discard
-
-    def load(self, case: Case, path: Path | None,
-             problems: list[Problem] | None = None,
-             kept_run: UncertaintyResult | None = None, scene: Scene | None = None) -> None:
-        """Show another case (a fresh undo history); ``problems``: a file's own;
-        ``kept_run``: the Monte Carlo run its file keeps; ``scene``: its scene diagram."""
-        self.selection.clear()
-        view = self._scene.built()
-        if view is not None:
-            view.tools.stop_calibration()
-        self.document.replace_case(case, path, problems, kept_run, scene)
-        self._select_first_solution_when_solved()
 
     def new_file(self) -> None:
         if self._confirm_discard():
@@ -801,26 +608,10 @@ class MainWindow(QMainWindow):
 
     # Help ----------------------------------------------------------------------
     def show_model_help(self) -> None:
-        dialog = QDialog(self)
-        dialog.setWindowTitle("How the model works")
-        layout = QVBoxLayout(dialog)
-        text = QTextBrowser()
-        text.setHtml(resource("help/model.html").read_text(encoding="utf-8"))
-        text.setOpenExternalLinks(False)
-        layout.addWidget(text)
-        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close)
-        buttons.rejected.connect(dialog.reject)
-        layout.addWidget(buttons)
-        dialog.resize(720, 640)
-        dialog.open()
-        self._help = dialog
+        self._help = help_dialogs.open_model_help(self)
 
     def show_about(self) -> None:
-        QMessageBox.about(
-            self, "About OTM",
-            f"<h3>OTM — Occupant Trajectory Model</h3><p>Version {program_version()}</p>"
-            "<p>When, how fast and how far an occupant was ejected in a vehicle rollover.</p>"
-            f"<p>The model: {PAPER}. Piziali and Associates, Inc.</p>")
+        help_dialogs.show_about(self)
 
     # Closing -------------------------------------------------------------------
     def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 (Qt's name)
@@ -832,9 +623,10 @@ class MainWindow(QMainWindow):
             uncertainty.cancel()
             uncertainty.wait(5)
         self.document.solver.cancel()
-        self._save_layout()
+        window_layout.save_layout(self)
         self.autosaver.discard()
         event.accept()
+
 
     # Recovery ------------------------------------------------------------------
     def offer_recovery(self) -> bool:
