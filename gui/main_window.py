@@ -6,7 +6,10 @@ docks on the left, the trajectory views under them; the solutions table under
 the plots, as tall as its rows. :class:`MainWindow` builds the panels and
 links them to the document; the rest is done by the modules it calls:
 window_layout.py the docks, their sizes and the remembered geometry;
-window_menus.py the menus; window_status.py the title and the status bar;
+window_menus.py the menus; file_commands.py opening, saving, importing and
+exporting, the recent files, dropped files and autosave recovery;
+report_commands.py the report (preview, print, PDF, paper); window_status.py
+the title and the status bar; window_messages.py the message boxes;
 help_dialogs.py the Help menu's dialogs.
 """
 
@@ -14,34 +17,21 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QMimeData, QSettings, Qt, QTimer
+from PySide6.QtCore import QMimeData, Qt, QTimer
 from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDropEvent
-from PySide6.QtWidgets import (
-    QApplication,
-    QDialog,
-    QFileDialog,
-    QMainWindow,
-    QMessageBox,
-    QTabWidget,
-    QVBoxLayout,
-    QWidget,
-)
+from PySide6.QtWidgets import QMainWindow, QMessageBox, QTabWidget, QVBoxLayout, QWidget
 
-from otm.core import Case, CaseError, Problem, Result, save_document, solve, validate
-from otm.core.analysis.plausibility import check
+from otm.core import Case, Problem, Result
 from otm.core.analysis.run_result import UncertaintyResult
-from otm.core.files.casefile import read_document_for_editing, read_example
-from otm.core.model.edit import new_case
+from otm.core.files.casefile import read_example
 from otm.core.model.scene import Scene
 
-from . import help_dialogs, window_layout
+from . import file_commands, help_dialogs, report_commands, window_layout
 from .autosave import Autosaver, default_folder
-from .busy import while_painting
 from .document import Document
 from .labels import SteadyLabel
 from .lazy_panel import LazyPanel
 from .occupant_bar import OccupantBar
-from .paper import PAPERS, paper_for_units
 from .parameters import ParametersPanel
 from .plots import PlotsPanel
 from .scene_view import ScenePanel
@@ -54,11 +44,6 @@ from .window_layout import add_dock
 from .window_menus import WindowMenus
 from .window_status import show_status, show_title
 
-CASE_FILTER = "OTM cases (*.otm);;All files (*)"
-OPEN_FILTER = "Cases and workbooks (*.otm *.xlsx);;OTM cases (*.otm);;Excel workbooks (*.xlsx)"
-EXCEL_FILTER = "Excel workbooks (*.xlsx)"
-OPENABLE = (".otm", ".xlsx", ".ods", ".xls")  # the last two: to say "save it as .xlsx"
-RECENT_MAX = 8
 LEFT = Qt.DockWidgetArea.LeftDockWidgetArea
 
 
@@ -150,7 +135,7 @@ class MainWindow(QMainWindow):
         self.autosave_folder = autosave_folder or default_folder()
         self.autosaver = Autosaver(self.document, self.autosave_folder, parent=self)
         self.setAcceptDrops(True)
-        self.set_paper(self._paper_choice())
+        self.set_paper(report_commands.paper_choice())
         window_layout.restore_layout(self)
 
     # Panels ------------------------------------------------------------------
@@ -265,207 +250,68 @@ class MainWindow(QMainWindow):
         self.document.replace_case(case, path, problems, kept_run, scene)
         self._select_first_solution_when_solved()
 
-    # Files ---------------------------------------------------------------------
+    # Files (file_commands.py) --------------------------------------------------
     def _confirm_discard(self) -> bool:
-        """True if there are no unsaved changes or the user lets them go (or saved)."""
-        if not self.document.modified:
-            return True
-        answer = QMessageBox.question(
-            self, "Unsaved changes",
-            f"Save the changes to “{self.document.case.title or 'Untitled'}” first?",
-            QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
-            | QMessageBox.StandardButton.Cancel, QMessageBox.StandardButton.Save)
-        if answer == QMessageBox.StandardButton.Save:
-            return self.save()
-        return answer == QMessageBox.StandardButton.Discard
+        return file_commands.confirm_discard(self)
 
     def new_file(self) -> None:
-        if self._confirm_discard():
-            self.load(new_case(self.document.case.units), None)
+        file_commands.new_file(self)
 
     def open_example(self, name: str = "paper") -> None:
         """Open a bundled example (by default the paper's case), unsaved."""
-        if self._confirm_discard():
-            self.load(read_example(name)[0], None)
+        file_commands.open_example(self, name)
 
     def open_file(self) -> None:
-        if not self._confirm_discard():
-            return
-        start = str(self.document.path.parent) if self.document.path else ""
-        name, _ = QFileDialog.getOpenFileName(self, "Open case", start, OPEN_FILTER)
-        if name:
-            self.open_path(Path(name))
+        file_commands.open_file(self)
 
     def open_path(self, path: Path) -> bool:
-        """Read ``path`` (.otm or .xlsx) and show it; on failure say why and keep the case.
+        """Read ``path`` (.otm or .xlsx) and show it; on failure say why and keep the case."""
+        return file_commands.open_path(self, path)
 
-        A workbook opens as a new, unsaved case (Save writes a .otm). A case
-        file or workbook that holds problems opens with them listed and their
-        cells and fields marked, to be fixed here; only a file that cannot be
-        read as a case is refused.
-        """
-        from otm.core.files.workbook import WORKBOOK_SUFFIXES
-
-        problems: list[Problem] = []
-        try:
-            if path.suffix.lower() in WORKBOOK_SUFFIXES:  # .ods, .xls: "save it as .xlsx"
-                from otm.core.files.workbook import read_workbook_for_editing
-
-                record, notes, problems = while_painting(
-                    self, f"Reading “{path.name}”…", lambda: read_workbook_for_editing(path))
-            else:
-                record, notes, problems = read_document_for_editing(path)
-        except CaseError as exc:
-            self._error(f"“{path.name}” cannot be opened", exc)
-            return False
-        except OSError as exc:
-            self._error(f"“{path.name}” cannot be opened", exc)
-            return False
-        self.load(record.case, path if path.suffix.lower() == ".otm" else None, problems,
-                  record.kept_run, record.scene)
-        self.add_recent(path)
-        if path.suffix.lower() == ".xlsx":
-            notes = [*notes, *self._warning_notes()]
-        if notes:
-            self._inform("Opened with notes", notes)
-        return True
-
-    def _warning_notes(self) -> list[str]:
-        """The plausibility warnings of the case just read, as import notes (solved
-        here if the document's solve of it runs on the worker thread)."""
-        document = self.document
-        result = document.result
-        if document.problems:
-            return []
-        if result is None or (result.case is not document.case
-                              and result.case != document.case):
-            result = solve(document.case)
-        return [f"Warning: {w}" for w in check(result)]
-
-    def _inform(self, title: str, notes: list[str]) -> None:
-        box = QMessageBox(QMessageBox.Icon.Information, title,
-                          "\n".join(f"• {n}" for n in notes), parent=self)
-        box.open()
-        self.last_info = box
-
-    # Recent files ----------------------------------------------------------------
     def recent_files(self) -> list[Path]:
         """The files opened or saved last, newest first."""
-        value = QSettings().value("recent/files", [])
-        names = [value] if isinstance(value, str) else value if isinstance(value, list) else []
-        return [Path(n) for n in names if isinstance(n, str)]
+        return file_commands.recent_files()
 
     def add_recent(self, path: Path) -> None:
         """Put ``path`` first in the recent files."""
-        name = str(path.resolve())
-        names = [name] + [str(p) for p in self.recent_files() if str(p) != name]
-        QSettings().setValue("recent/files", names[:RECENT_MAX])
+        file_commands.add_recent(path)
 
     def _fill_recent_menu(self) -> None:
-        self.recent_menu.clear()
-        files = self.recent_files()
-        if not files:
-            self.recent_menu.addAction("(none)").setEnabled(False)
-            return
-        for i, path in enumerate(files):
-            action = self.recent_menu.addAction(f"&{i + 1} {path.name}")
-            action.setToolTip(str(path))
-            action.setStatusTip(str(path))
-            action.triggered.connect(lambda _=False, p=path: self._open_recent(p))
+        file_commands.fill_recent_menu(self)
 
-    def _open_recent(self, path: Path) -> None:
-        if self._confirm_discard():
-            self.open_path(path)
-
-    # Excel -----------------------------------------------------------------------
     def import_excel(self) -> None:
-        start = str(self.document.path.parent) if self.document.path else ""
-        name, _ = QFileDialog.getOpenFileName(self, "Import Excel", start, EXCEL_FILTER)
-        if name:
-            self.import_path(Path(name))
+        file_commands.import_excel(self)
 
     def import_path(self, path: Path) -> bool:
         """Import a workbook: OTM's own opens as a case; a sheet laid out like
         Table 1 fills the current case's templates (one undoable step)."""
-        from otm.core.files.workbook import import_templates, read_workbook
-
-        try:
-            case, notes = while_painting(self, f"Reading “{path.name}”…",
-                                         lambda: read_workbook(path))
-        except CaseError as whole:
-            try:
-                after, notes = import_templates(path, self.document.case)
-            except CaseError as sheet:
-                # A workbook of OTM's own names its bad cells in ``whole``; any
-                # other sheet in ``sheet``.
-                own = any(p.where.startswith("Case!") for p in whole.problems)
-                self._error(f"“{path.name}” cannot be imported", whole if own else sheet)
-                return False
-            # New templates: no text typed into the old ones stays behind.
-            self.document.edit(after, f"Import templates from {path.name}", drafts={})
-            self._inform("Templates imported", [
-                f"{len(after.templates)} templates from {path.name}", *notes,
-                "The vehicle, occupant, slide and point of rest of the case were kept.",
-                *self._warning_notes()])
-            return True
-        if not self._confirm_discard():
-            return False
-        self.load(case, None)
-        self.add_recent(path)
-        notes = [*notes, *self._warning_notes()]
-        if notes:
-            self._inform("Imported with notes", notes)
-        return True
+        return file_commands.import_path(self, path)
 
     def export_excel(self) -> None:
-        if not self._can_report("export"):
-            return
-        start = (self.document.path.with_suffix(".xlsx") if self.document.path
-                 else Path.home() / "case.xlsx")
-        name, _ = QFileDialog.getSaveFileName(self, "Export Excel", str(start), EXCEL_FILTER)
-        if name:
-            self.export_path(Path(name).with_suffix(".xlsx"))
+        file_commands.export_excel(self)
 
     def export_path(self, path: Path) -> bool:
         """Write the case and its results as a workbook (atomically)."""
-        from otm.core.files.workbook import write_workbook
+        return file_commands.export_path(self, path)
 
-        case, result = self._whole_result()
-        try:
-            # A kept Monte Carlo run makes a workbook take seconds to write.
-            while_painting(self, f"Writing “{path.name}”…",
-                           lambda: write_workbook(case, result, path))
-        except (OSError, CaseError, ValueError) as exc:
-            self._error(f"“{path.name}” could not be written; the old file is unchanged", exc)
-            return False
-        self.statusBar().showMessage(f"Exported {path}", 4000)
-        return True
+    def save(self) -> bool:
+        """Save to the current file (asks for one if there is none)."""
+        return file_commands.save(self)
 
-    def _whole_result(self) -> tuple[Case, Result]:
-        """The whole case (every occupant) and its result, which workbooks and
-        reports are made of: the shown result for a case of one occupant."""
-        document = self.document
-        result = document.result
-        assert result is not None
-        if not document.whole_case.others:
-            return document.case, result
-        return document.whole_case, solve(document.whole_case)
+    def save_as(self) -> bool:
+        return file_commands.save_as(self)
 
+    def _write(self, path: Path) -> bool:
+        return file_commands.write(self, path)
+
+    def offer_recovery(self) -> bool:
+        """If a previous session left an autosave, offer to recover it."""
+        return file_commands.offer_recovery(self)
+
+    # Report (report_commands.py) -----------------------------------------------
     def _can_report(self, what: str) -> bool:
-        """A workbook or report needs a solved, current case (every occupant's)."""
-        others = validate(self.document.whole_case) if self.document.whole_case.others else []
-        if self.document.result is not None and not self.document.stale and not others:
-            return True
-        box = QMessageBox(QMessageBox.Icon.Warning, "OTM",
-                          f"The case has problems; fix them before you {what}.",
-                          parent=self)
-        box.setInformativeText("\n".join(str(p) for p in
-                                         (self.document.problems or others)[:8]))
-        box.open()
-        self.last_error = box
-        return False
+        return report_commands.can_report(self, what)
 
-    # Report ----------------------------------------------------------------------
     def print_preview(self) -> None:
         """Open the report's print preview once the menu has closed (the
         window repaints first), with the busy cursor while it lays the pages out."""
@@ -475,76 +321,33 @@ class MainWindow(QMainWindow):
 
     def open_preview(self) -> None:
         """The print preview, opened now: as tall as the window, a page wide."""
-        from .report import preview_dialog
-
-        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
-        try:
-            case, result = self._whole_result()
-            dialog = preview_dialog(case, self, paper=self.paper(), result=result,
-                                    kept_run=self.document.kept_run,
-                                    scene=self.document.scene)
-            height = max(600, self.height() - 40)
-            dialog.resize(max(760, min(self.width() - 40, int(height * 0.9))), height)
-            dialog.open()
-        finally:
-            QApplication.restoreOverrideCursor()
-        self._preview = dialog
+        self._preview = report_commands.open_preview(self)
 
     def print_report(self) -> None:
-        if not self._can_report("print"):
-            return
-        from PySide6.QtPrintSupport import QPrintDialog
-
-        from .report import Report, make_printer, print_report
-
-        printer = make_printer(self.paper())
-        dialog = QPrintDialog(printer, self)
-        if dialog.exec() == QDialog.DialogCode.Accepted:
-            case, result = self._whole_result()
-            print_report(Report(case, result=result, kept_run=self.document.kept_run,
-                                scene=self.document.scene), printer)
+        report_commands.print_report(self)
 
     def export_pdf(self) -> None:
-        if not self._can_report("export a report"):
-            return
-        start = (self.document.path.with_suffix(".pdf") if self.document.path
-                 else Path.home() / "report.pdf")
-        name, _ = QFileDialog.getSaveFileName(self, "Export PDF", str(start),
-                                              "PDF documents (*.pdf)")
-        if name:
-            self.export_pdf_to(Path(name).with_suffix(".pdf"))
+        report_commands.export_pdf(self)
 
     def export_pdf_to(self, path: Path, paper: str | None = None) -> bool:
         """Write the report as a PDF on the chosen paper (Letter or A4)."""
-        from .report import write_pdf
-
-        try:
-            case, result = self._whole_result()
-            write_pdf(case, path, paper=paper or self.paper(), result=result,
-                      kept_run=self.document.kept_run, scene=self.document.scene)
-        except (OSError, ValueError) as exc:
-            self._error(f"“{path.name}” could not be written", exc)
-            return False
-        self.statusBar().showMessage(f"Wrote {path}", 4000)
-        return True
+        return report_commands.export_pdf_to(self, path, paper)
 
     def paper(self) -> str:
         """The report's paper, "letter" or "a4": the user's choice, else by
         the case's units (Letter for US, A4 for SI)."""
-        chosen = QSettings().value("report/paper", "units")
-        if isinstance(chosen, str) and chosen in PAPERS:
-            return chosen
-        return paper_for_units(self.document.case.units)
+        return report_commands.paper(self.document)
 
     def set_paper(self, paper: str) -> None:
         """Remember the report's paper: "letter", "a4", or "units" (by the case's units)."""
-        QSettings().setValue("report/paper", paper)
-        for action in self.paper_actions.actions():
-            action.setChecked(action.data() == paper)
+        report_commands.set_paper(self, paper)
 
-    def _paper_choice(self) -> str:
-        chosen = QSettings().value("report/paper", "units")
-        return chosen if isinstance(chosen, str) and chosen in PAPERS else "units"
+    # Help ----------------------------------------------------------------------
+    def show_model_help(self) -> None:
+        self._help = help_dialogs.open_model_help(self)
+
+    def show_about(self) -> None:
+        help_dialogs.show_about(self)
 
     # Drag and drop -------------------------------------------------------------
     def dragEnterEvent(self, event: QDragEnterEvent) -> None:  # noqa: N802 (Qt's name)
@@ -564,54 +367,7 @@ class MainWindow(QMainWindow):
 
     @staticmethod
     def _dropped_path(mime: QMimeData) -> Path | None:
-        for url in mime.urls():
-            if url.isLocalFile():
-                path = Path(url.toLocalFile())
-                if path.suffix.lower() in OPENABLE:
-                    return path
-        return None
-
-    def save(self) -> bool:
-        """Save to the current file (asks for one if there is none)."""
-        if self.document.path is None:
-            return self.save_as()
-        return self._write(self.document.path)
-
-    def save_as(self) -> bool:
-        start = str(self.document.path or Path.home() / "case.otm")
-        name, _ = QFileDialog.getSaveFileName(self, "Save case", start, CASE_FILTER)
-        if not name:
-            return False
-        path = Path(name)
-        if not path.suffix:
-            path = path.with_suffix(".otm")
-        return self._write(path)
-
-    def _write(self, path: Path) -> bool:
-        try:
-            save_document(self.document.record, path)
-        except (OSError, CaseError) as exc:
-            self._error(f"“{path.name}” could not be saved; the old file is unchanged", exc)
-            return False
-        self.document.set_path(path)
-        self.autosaver.discard()
-        self.add_recent(path)
-        self.statusBar().showMessage(f"Saved {path}", 4000)
-        return True
-
-    def _error(self, headline: str, exc: Exception) -> None:
-        detail = exc.describe() if isinstance(exc, CaseError) else str(exc)
-        box = QMessageBox(QMessageBox.Icon.Warning, "OTM", headline, parent=self)
-        box.setInformativeText(detail)
-        box.open()
-        self.last_error = box
-
-    # Help ----------------------------------------------------------------------
-    def show_model_help(self) -> None:
-        self._help = help_dialogs.open_model_help(self)
-
-    def show_about(self) -> None:
-        help_dialogs.show_about(self)
+        return file_commands.dropped_path(mime)
 
     # Closing -------------------------------------------------------------------
     def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 (Qt's name)
@@ -626,28 +382,6 @@ class MainWindow(QMainWindow):
         window_layout.save_layout(self)
         self.autosaver.discard()
         event.accept()
-
-
-    # Recovery ------------------------------------------------------------------
-    def offer_recovery(self) -> bool:
-        """If a previous session left an autosave, offer to recover it."""
-        recovery = Autosaver.pending(self.autosave_folder)
-        if recovery is None:
-            return False
-        answer = QMessageBox.question(
-            self, "Recover unsaved work?",
-            f"OTM did not close normally last time. Recover the {recovery.describe()}?",
-            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
-            QMessageBox.StandardButton.Yes)
-        loaded = Autosaver.load(recovery) if answer == QMessageBox.StandardButton.Yes else None
-        if loaded is None:
-            self.autosaver.discard()
-            return False
-        record, _ = loaded
-        self.load(record.case, recovery.source, kept_run=record.kept_run, scene=record.scene)
-        self.document.undo_stack.resetClean()  # recovered work is not saved yet
-        self._update_title()
-        return True
 
 
 def show_soon(window: MainWindow, path: Path | None) -> None:

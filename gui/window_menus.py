@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import QMenu
 
+from .file_commands import fill_recent_menu
 from .scene_dialogs import SceneMenu
 
 if TYPE_CHECKING:
@@ -78,7 +79,7 @@ class WindowMenus:
         self.quit_action = self._action("&Quit", window.close, QKeySequence.StandardKey.Quit)
         self.scene_menu = SceneMenu(lambda: window.scene, window)
         self.recent_menu = QMenu("Open &Recent", window)
-        self.recent_menu.aboutToShow.connect(window._fill_recent_menu)
+        self.recent_menu.aboutToShow.connect(lambda: fill_recent_menu(window))
         for a in (self.new_action, self.open_action, self.recent_menu, self.example_action,
                   self.example_two_action, None,
                   self.save_action, self.save_as_action, None, self.import_action,

@@ -9,7 +9,8 @@ import zipfile
 import pytest
 from PySide6.QtCore import QSettings
 
-from otm.gui.main_window import OPENABLE, MainWindow
+from otm.gui.file_commands import OPENABLE
+from otm.gui.main_window import MainWindow
 
 
 @pytest.fixture(autouse=True)
