@@ -1,23 +1,35 @@
 """Speed of the application (prints figures; asserts nothing).
 
-    python tests/benchmarks/bench_gui.py
+    python tests/benchmarks/bench_gui.py [--baselines DIR] [--runs N]
 
-Targets: cold start to the window shown with the example ≤ 1.5 s; median
+Targets: cold start to the window showing the solved example ≤ 1.5 s; median
 time from a cell edit to all plots redrawn ≤ 30 ms; peak memory ≤ 250 MB.
-The edits are solved as for a user: on the worker thread, each edit waiting
-for its result up to a frame while solves are quicker than that (a slower
-one's time includes the wait for its result); it prints how many results
-were there when the edit returned.
+The start is the ``otm`` command's (its imports in its order, the example
+solved on the worker thread while the window is built) up to the moment the
+window shows the solved example. The edits are solved as for a user: on the
+worker thread, each edit waiting for its result up to a frame while solves
+are quicker than that (a slower one's time includes the wait for its
+result); it prints how many results were there when the edit returned.
+
+With ``--baselines DIR``, a folder holding ``start_baseline.py`` (a bare
+PySide6 window with one pyqtgraph plot, timed as a whole process) and
+``redraw_baseline.py`` (six bare pyqtgraph views redrawn, ``--tuned W H``),
+each of the application's starts is paired with a start of the baseline and
+the edits are followed by the baseline's redraw at the window's size: the
+ratios printed (the median of the pairs' ratios for the start) hold on a
+busy machine, where the milliseconds do not.
+
 Runs offscreen unless QT_QPA_PLATFORM says otherwise, with settings of its
 own (a fresh XDG_CONFIG_HOME), so the window has its first-start layout and
 not whatever layout the last session saved. A first, uncounted run compiles
 the project's bytecode (into a cache of the benchmark's own), as installing
-does for a user: the three counted starts are cold starts of an installed
-program, not of one compiled from source each time.
+does for a user: the counted starts are cold starts of an installed program,
+not of one compiled from source each time.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import statistics
 import subprocess
@@ -31,18 +43,21 @@ ROOT = Path(__file__).resolve().parents[2]
 CHILD = r"""
 import os, resource, statistics, sys, time
 sys.path.insert(0, {root!r})
+import otm.gui.cli  # the otm command's imports, in its order (the model before Qt)
 from otm.gui.app import make_app
 app = make_app()
 from otm.gui.main_window import MainWindow
+from PySide6.QtCore import QEventLoop
 window = MainWindow()
 window.show()
-app.processEvents()
+doc = window.document  # its solver decides, as for a user, where each edit is solved
+while doc.result is None or doc.result.case is not doc.case:
+    app.processEvents(QEventLoop.ProcessEventsFlag.WaitForMoreEvents)
+app.processEvents()  # the views take the result and paint it
 print("shown", flush=True)
 from otm.core.model.edit import set_template_values
 from otm.core.model.units import FOOT
 import pyqtgraph as pg
-from PySide6.QtCore import QEventLoop
-doc = window.document  # its solver decides, as for a user, where each edit is solved
 model = window.templates.model
 views = window.plots.findChildren(pg.GraphicsView) + window.trajectory.findChildren(pg.GraphicsView)
 for _ in range(3):
@@ -70,7 +85,28 @@ print("size", window.width(), window.height(), flush=True)
 """
 
 
+def _baseline_start(script: Path, env: dict[str, str]) -> float:
+    """Seconds for the whole process of the start baseline."""
+    start = time.perf_counter()
+    subprocess.run([sys.executable, str(script)], env=env, check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - start
+
+
+def _baseline_redraw(script: Path, env: dict[str, str], size: str) -> float:
+    """The redraw baseline's median [s] at the window's size (``W×H``)."""
+    done = subprocess.run([sys.executable, str(script), "--tuned", *size.split("×")],
+                          env=env, check=True, capture_output=True, text=True)
+    line = next(x for x in done.stdout.splitlines() if "median" in x)
+    return float(line.split("median")[1].split()[0]) / 1e3
+
+
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--baselines", type=Path, default=None,
+                        help="the folder of start_baseline.py and redraw_baseline.py")
+    parser.add_argument("--runs", type=int, default=3, help="counted starts (default 3)")
+    args = parser.parse_args()
     env = dict(os.environ)
     env.setdefault("QT_QPA_PLATFORM", "offscreen")
     scratch = tempfile.mkdtemp(prefix="otm-bench-")
@@ -83,7 +119,10 @@ def main() -> None:
     rss = 0.0
     views = at_once = counted = 0
     size = "?"
-    for run in range(4):
+    base_starts: list[float] = []
+    for run in range(args.runs + 1):
+        if args.baselines is not None and run > 0:
+            base_starts.append(_baseline_start(args.baselines / "start_baseline.py", env))
         start = time.perf_counter()
         proc = subprocess.Popen([sys.executable, "-c", CHILD.format(root=str(ROOT))],
                                 stdout=subprocess.PIPE, text=True, env=env)
@@ -104,8 +143,12 @@ def main() -> None:
                 size = "×".join(rest)
         if proc.wait() != 0:
             raise SystemExit("the application failed")
-    print(f"cold start to window shown: median {statistics.median(starts):.2f} s "
-          f"(runs: {', '.join(f'{s:.2f}' for s in starts)})")
+    print(f"cold start to the window showing the solved example: median "
+          f"{statistics.median(starts):.2f} s (runs: {', '.join(f'{s:.2f}' for s in starts)})")
+    if base_starts:
+        ratio = statistics.median(o / b for o, b in zip(starts, base_starts, strict=True))
+        print(f"  start baseline (whole process): median {statistics.median(base_starts):.2f} s; "
+              f"ratio {ratio:.2f} (median of {len(starts)} paired runs; target ≤ 1.3)")
     # The frame: the edit handled (solve, every view updated), then the event
     # loop's turn that paints whatever it changed (the plots, tables, labels).
     print(f"cell edit to all plots redrawn ({views} plot views, window {size}): median "
@@ -113,6 +156,10 @@ def main() -> None:
           f"{', '.join(f'{e * 1e3:.1f}' for e in edits)}); of which the edit handled "
           f"before the paint: {statistics.median(wholes) * 1e3:.1f} ms; solved within the "
           f"edit (its result there when it returned) for {at_once} of {counted} edits")
+    if args.baselines is not None:
+        redraw = _baseline_redraw(args.baselines / "redraw_baseline.py", env, size)
+        print(f"  tuned redraw baseline at {size}: median {redraw * 1e3:.1f} ms; ratio "
+              f"{statistics.median(edits) / redraw:.2f} (target ≤ 0.2)")
     print(f"peak memory: {rss / 1024:.0f} MB")
 
 
