@@ -20,7 +20,9 @@ The report computes no physics. Its numbers come from the
 The package: :mod:`.styles` (fonts and text styles), :mod:`.text` (marked-up
 runs and wrapping), :mod:`.canvas` (inks and drawing in points), :mod:`.blocks`
 and :mod:`.table` (the blocks of the flow), :mod:`.pages` (paper, margins,
-pagination), :mod:`.charts` (the plots), :mod:`.document` (:class:`Report` and
+pagination), :mod:`.charts` (the plots, drawn from :mod:`.chart_data`,
+:mod:`.chart_axes`, :mod:`.chart_paths`, :mod:`.chart_legend`, :mod:`.chart_layout`
+and :mod:`.chart_labels`), :mod:`.document` (:class:`Report` and
 the sections in order), :mod:`.summary`, :mod:`.inputs` (the inputs and
 Table 1), :mod:`.scene_page`, :mod:`.plots` (Figs 3–6), :mod:`.solutions`
 (Table 2), :mod:`.scene_views` (the views of each solution), :mod:`.occupants`

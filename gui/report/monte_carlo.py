@@ -13,7 +13,8 @@ from otm.core.model.units import Quantity
 
 from .blocks import Anchor, Block, PageBreak, Paragraph, heading
 from .canvas import Ink
-from .charts import Chart, Mark, Series
+from .chart_data import Mark, Series
+from .charts import Chart
 from .section_parts import MC_DRAWS, MC_SEED
 from .table import Col, Table
 

@@ -12,7 +12,8 @@ from otm.core.files.tables import format_number
 
 from .blocks import Anchor, Block, PageBreak, Paragraph, heading
 from .canvas import DASH, DASH_DOT, DOT, SOLID, THIN_GREY, Ink
-from .charts import Chart, Mark, Series, Span
+from .chart_data import Mark, Series, Span
+from .charts import Chart
 from .styles import SMALL
 
 if TYPE_CHECKING:

@@ -19,7 +19,8 @@ from otm.core.model.scene_edit import template_positions
 
 from .blocks import Anchor, Block, PageBreak, Paragraph, heading
 from .canvas import THIN_GREY, Canvas, Ink
-from .charts import Chart, Series
+from .chart_data import Series
+from .charts import Chart
 from .table import Col, Table
 
 if TYPE_CHECKING:

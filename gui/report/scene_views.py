@@ -17,7 +17,8 @@ from otm.core.model.result import Ejection
 
 from .blocks import Anchor, Block, PageBreak, Paragraph, Row, heading
 from .canvas import DASH, SOLID, THIN_GREY, Ink
-from .charts import Chart, FloatArray, Series
+from .chart_data import FloatArray, Series
+from .charts import Chart
 from .section_parts import near_misses
 from .styles import H2
 from .table import Col, Table

@@ -8,7 +8,10 @@ import pytest
 from PySide6.QtCore import QRectF
 
 from otm.gui.report.canvas import Ink
-from otm.gui.report.charts import LABEL, MARK, Chart, Mark, Series, fonts
+from otm.gui.report.chart_data import Mark, Series
+from otm.gui.report.chart_labels import LABEL, MARK, label_places, mark_places, marker_rects
+from otm.gui.report.charts import Chart
+from otm.gui.report.styles import fonts
 
 
 @pytest.fixture(autouse=True)
@@ -29,7 +32,7 @@ def test_crowded_template_numbers_are_thinned_and_kept_off_the_line():
     points = Series(x, y, marker="dot", size=2.6, texts=[str(i) for i in range(80)])
     chart = Chart("Top view", "x", "y", [path, points], height=80.0, equal=True)
     layout = chart.layout(300.0)
-    places = layout.label_places(chart)
+    places = label_places(layout, chart.series)
     rects = _rects(places, LABEL)
     assert 0 < len(places) < 80  # 80 numbers do not fit along 300 pt
     for i, a in enumerate(rects):
@@ -46,8 +49,8 @@ def test_a_solution_mark_label_moves_off_a_marker():
     chart = Chart("Fig 4", "roll", "rate", [top], height=120.0,
                   marks=[Mark(1.97, "1"), Mark(3.0, "2")])
     layout = chart.layout(400.0)
-    marks = _rects(layout.mark_places(chart), MARK)
-    markers = layout._marker_rects(chart)
+    marks = _rects(mark_places(layout, chart.marks, chart.series), MARK)
+    markers = marker_rects(layout, chart.series)
     assert len(marks) == 2
     for r in marks:
         assert not any(r.intersects(m) for m in markers)
