@@ -41,6 +41,17 @@ def _dense(x: FloatArray, y: FloatArray, step: float = 1.5) -> tuple[FloatArray,
     return x0[seg] + t * (x1 - x0)[seg], y0[seg] + t * (y1 - y0)[seg]
 
 
+def _clear(rect: QRectF, room: QRectF, taken: Sequence[QRectF]) -> QRectF | None:
+    """``rect`` grown by 0.8 pt if it lies in ``room`` and the grown rectangle
+    meets nothing ``taken``; else None."""
+    if not room.contains(rect):
+        return None
+    grown = rect.adjusted(-0.8, -0.8, 0.8, 0.8)
+    if any(grown.intersects(o) for o in taken):
+        return None
+    return grown
+
+
 def marker_rects(layout: ChartLayout, series: Sequence[Series]) -> list[QRectF]:
     """Every marker's square on the page [pt]."""
     rects: list[QRectF] = []
@@ -75,12 +86,8 @@ def mark_places(layout: ChartLayout, marks: Sequence[Mark],
         spots = [(left, top) for top in tops for left in (mx + 2.0, mx - 2.0 - w)]
         for left, top in [*spots, (mx + 2.0, plot.top() + 1.0)]:
             rect = QRectF(left, top, w, height)
-            if not plot.contains(rect):
-                continue
-            grown = rect.adjusted(-0.8, -0.8, 0.8, 0.8)
-            if any(grown.intersects(o) for o in (*placed, *markers)):
-                continue
-            break
+            if _clear(rect, plot, (*placed, *markers)) is not None:
+                break
         placed.append(rect)
         out.append((rect.left(), rect.top() + height, mark.label))
     return out
@@ -119,10 +126,8 @@ def label_places(layout: ChartLayout, series: Sequence[Series]) -> list[Place]:
                               (a + d, b + d), (a - d - w, b + d),
                               (a - w / 2, b - d - height - 1.0), (a - w / 2, b + d + 1.0)):
                 rect = QRectF(left, top, w, height)
-                if not room.contains(rect):
-                    continue
-                grown = rect.adjusted(-0.8, -0.8, 0.8, 0.8)
-                if any(grown.intersects(o) for o in (*placed, *markers)):
+                grown = _clear(rect, room, (*placed, *markers))
+                if grown is None:
                     continue
                 if any(bool(np.any((lx >= grown.left()) & (lx <= grown.right())
                                    & (ly >= grown.top()) & (ly <= grown.bottom())))
