@@ -11,7 +11,8 @@ blocked, so a refresh never pushes an undo step. A field that a problem of
 the case names (``Problem.where`` = its path) is marked red, with the
 message as its tooltip; one that a plausibility warning of the solved case
 names (:mod:`otm.gui.plausibility`) is marked amber the same way: a value outside
-its usual range, which the case is solved with.
+its usual range, which the case is solved with. The numbers it shows are
+:mod:`otm.gui.case_numbers`; its widgets, :mod:`otm.gui.case_field_widgets`.
 """
 
 from __future__ import annotations
@@ -19,16 +20,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
-from dataclasses import dataclass, fields
-from typing import TYPE_CHECKING
+from dataclasses import fields
 
 from PySide6.QtCore import QSignalBlocker, Qt
-from PySide6.QtGui import QColor, QPainter, QPaintEvent, QPen, QWheelEvent
 from PySide6.QtWidgets import (
     QButtonGroup,
     QCheckBox,
-    QComboBox,
-    QDoubleSpinBox,
     QFormLayout,
     QGroupBox,
     QHBoxLayout,
@@ -42,236 +39,24 @@ from PySide6.QtWidgets import (
 
 from otm.core import Case, Problem, Result
 from otm.core.model.edit import get_field, set_field
-from otm.core.model.units import Quantity, UnitSystem, unit_system
+from otm.core.model.units import UnitSystem, unit_system
 
+from .case_field_widgets import INVALID_STYLE, ChoiceBox, QuantitySpinBox
+from .case_numbers import NUMBER_SPECS
 from .document import Document
 from .known_speed import KnownSpeedEdit
 from .labels import SteadyLabel
-from .plausibility import WARNING_COLOR, warnings_of
+from .plausibility import warnings_of
 
 SEAT_FORMS = ("offsets", "polar")
 """How the seat is shown: lateral/height offsets from the CG, or ρ and φ."""
 
 SEAT_FIELDS = ("occupant.lateral", "occupant.height", "occupant.rho", "occupant.phi")
 
-INVALID_STYLE = """
-*[invalid="true"] { background-color: #ffebee; }
-*[warned="true"] { background-color: #fff3e0; }
-"""
-"""Tints a widget whose ``invalid`` dynamic property is true.
-
-Only the background: a style-sheet border would replace the platform's
-spin-box arrows, so the red border is painted over the native frame instead
-(:func:`_paint_invalid_border`).
-"""
-
-INVALID_COLOR = "#c62828"
-
-
-@dataclass(frozen=True)
-class NumberSpec:
-    """One number of the case as the panel shows it.
-
-    path : the field's path in the case (``"vehicle.cg_height"``; the seat
-        offsets ``"occupant.lateral"`` and ``"occupant.height"`` are derived
-        from ρ and φ); label : the form's label; name : the undo step's text;
-    quantity : decides the unit (otm.core.model.units); decimals : digits shown;
-    minimum, maximum : the range [SI, radians]; step : one arrow click
-        [display units]; tip : what the number is, for the tooltip.
-    """
-
-    path: str
-    label: str
-    name: str
-    quantity: Quantity
-    decimals: int
-    minimum: float
-    maximum: float
-    step: float
-    tip: str
-
-
-_DEG = math.pi / 180.0
-
-NUMBERS: tuple[NumberSpec, ...] = (
-    NumberSpec("vehicle.drag_factor", "Drag factor μ", "Drag factor", "none", 3, 0.05, 2.0,
-               0.01, "Vehicle drag factor μ of Eqs 1–5 (deceleration / g)"),
-    NumberSpec("vehicle.cg_height", "CG height z₀", "CG height", "length", 2, 0.05, 5.0,
-               0.1, "Height of the vehicle's centre of mass above the ground"),
-    NumberSpec("vehicle.initial_roll_rate", "Initial roll rate θ̇₀", "Initial roll rate",
-               "rate", 1, -3600 * _DEG, 3600 * _DEG, 5.0,
-               "Roll rate at the trip point (first template)"),
-    NumberSpec("vehicle.initial_yaw_rate", "Initial yaw rate ψ̇₀", "Initial yaw rate",
-               "rate", 1, -3600 * _DEG, 3600 * _DEG, 5.0,
-               "Yaw rate at the trip point (first template)"),
-    NumberSpec("vehicle.length", "Length", "Vehicle length", "length", 2, 0.5, 30.0, 0.1,
-               "Vehicle length, for the outline in the trajectory views (not used by the model)"),
-    NumberSpec("vehicle.width", "Width", "Vehicle width", "length", 2, 0.3, 5.0, 0.1,
-               "Vehicle width, for the outline in the trajectory views (not used by the model)"),
-    NumberSpec("occupant.chi", "Fore–aft χ", "Occupant χ", "length", 2, -15.0, 15.0, 0.1,
-               "Occupant position along the vehicle from the CG, forward + (Eq 11)"),
-    NumberSpec("occupant.lateral", "Lateral (left +)", "Seat lateral offset", "length", 2,
-               -5.0, 5.0, 0.1, "Seat offset to the left of the CG (ρ cos φ)"),
-    NumberSpec("occupant.height", "Height (up +)", "Seat height offset", "length", 2,
-               -5.0, 5.0, 0.1, "Seat offset above the CG (ρ sin φ)"),
-    NumberSpec("occupant.rho", "Radius ρ", "Seat ρ", "length", 2, 0.0, 7.0, 0.1,
-               "Seat distance from the vehicle's roll axis in the e_V2–e_V3 plane (Eq 11)"),
-    NumberSpec("occupant.phi", "Angle φ", "Seat φ", "angle", 2, -180 * _DEG, 180 * _DEG,
-               1.0, "Seat angle from e_V2 (left) towards e_V3 (roof) (Eq 11)"),
-    NumberSpec("occupant.chi_dot", "Fore–aft speed χ̇", "Occupant χ̇", "speed", 2, -50.0,
-               50.0, 0.5, "Occupant speed along the vehicle relative to it, forward + (Eq 16)"),
-    NumberSpec("occupant.gamma", "To portal γ", "Occupant γ", "length", 2, 0.01, 10.0, 0.1,
-               "Distance the occupant travels inside the vehicle to the portal (Eq 30)"),
-    NumberSpec("slide.mu_min", "μ min", "Slide μ min", "none", 3, 0.05, 2.0, 0.01,
-               "Lowest occupant–ground friction coefficient of the slide (Eq 38)"),
-    NumberSpec("slide.mu_max", "μ max", "Slide μ max", "none", 3, 0.05, 2.0, 0.01,
-               "Highest occupant–ground friction coefficient of the slide (Eq 38)"),
-    NumberSpec("rest.x", "x", "Rest x", "length", 2, -5000.0, 5000.0, 1.0,
-               "Occupant's point of rest along the road (e_F1)"),
-    NumberSpec("rest.y", "y", "Rest y", "length", 2, -5000.0, 5000.0, 1.0,
-               "Occupant's point of rest to the left (e_F2)"),
-    NumberSpec("rest.tolerance", "Tolerance", "Rest tolerance", "length", 2, 0.01, 100.0,
-               0.1, "Radius within which a computed point of rest matches the actual one"),
-)
-
 PATH_MODEL_CHOICES = (("interpolated (paper)", "interpolated"),
                       ("polyline (through every template)", "polyline"))
 PORTAL_CHOICES = (("leading side", "leading"), ("trailing side", "trailing"))
 UNIT_CHOICES = (("US (ft, mph)", "us"), ("SI (m, km/h)", "si"))
-
-
-def _paint_invalid_border(widget: QWidget) -> None:
-    """Draw a red frame over ``widget`` while its ``invalid`` property is true
-    (an amber one while its ``warned`` property is)."""
-    if widget.property("invalid"):
-        color = INVALID_COLOR
-    elif widget.property("warned"):
-        color = WARNING_COLOR
-    else:
-        return
-    painter = QPainter(widget)
-    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-    painter.setPen(QPen(QColor(color), 1.5))
-    painter.drawRoundedRect(widget.rect().adjusted(1, 1, -1, -1), 2.0, 2.0)
-    painter.end()
-
-
-if TYPE_CHECKING:  # for the type checker the mixin is a widget
-    _WidgetBase = QWidget
-else:  # at run time a plain class before the Qt base, so super() reaches that base
-    _WidgetBase = object
-
-
-class _FieldBehaviour(_WidgetBase):
-    """What every field widget of the panel shares: a red border while its value
-    has a problem, and the mouse wheel only when focused (so that scrolling the
-    panel never changes a value)."""
-
-    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: N802 (Qt's name)
-        super().paintEvent(event)
-        _paint_invalid_border(self)
-
-    def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802 (Qt's name)
-        if self.hasFocus():
-            super().wheelEvent(event)
-        else:
-            event.ignore()
-
-
-NO_NUMBER = "—"
-"""What a number field shows while the case holds no number there."""
-
-
-class QuantitySpinBox(_FieldBehaviour, QDoubleSpinBox):
-    """A spin box for one :class:`NumberSpec`, showing SI values in a unit system.
-
-    The wheel turns it only while it has focus, so scrolling the panel never
-    changes a number by accident.
-    """
-
-    def __init__(self, spec: NumberSpec, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.spec = spec
-        self.system = unit_system("us")
-        self.setKeyboardTracking(True)
-        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
-        self.setAccelerated(True)
-        self.setDecimals(spec.decimals)
-        self.setSingleStep(spec.step)
-        self.setAlignment(Qt.AlignmentFlag.AlignRight)
-        self.set_system(self.system)
-        self.valueChanged.connect(self._leave_no_number)
-
-    def _leave_no_number(self, value: float) -> None:
-        """A number typed or stepped to over "—": the range is the field's again."""
-        if self.specialValueText() and value != self.minimum():
-            self.setSpecialValueText("")
-            self._set_range(self.spec.minimum, self.spec.maximum)
-
-    def set_system(self, system: UnitSystem) -> None:
-        """Show values in ``system``: suffix and range (signals should be blocked)."""
-        self.system = system
-        label = system.label(self.spec.quantity)
-        self.setSuffix(f" {label}" if label else "")
-        self._set_range(self.spec.minimum, self.spec.maximum)
-
-    def _set_range(self, low_si: float, high_si: float) -> None:
-        low = self.system.from_si(low_si, self.spec.quantity)
-        high = self.system.from_si(high_si, self.spec.quantity)
-        self.setRange(min(low, high), max(low, high))
-
-    def show_si(self, value: float) -> None:
-        """Show ``value`` [SI] unless the box already shows it to its decimals.
-
-        A box being typed into keeps its text (``"3."`` stays ``"3."``).
-        The range widens to hold a value outside it (a file may have one).
-        A value that is no number (a file's ``"abc"``) shows as "—": the
-        box's special value, one step below its range, so that any number
-        typed or stepped to is an edit.
-        """
-        if not math.isfinite(value):
-            self._set_range(self.spec.minimum, self.spec.maximum)
-            self.setMinimum(self.minimum() - self.singleStep())
-            self.setSpecialValueText(NO_NUMBER)
-            self.setValue(self.minimum())
-            return
-        if self.specialValueText():
-            self.setSpecialValueText("")
-            self._set_range(self.spec.minimum, self.spec.maximum)
-        shown = self.system.from_si(value, self.spec.quantity)
-        if shown < self.minimum() or shown > self.maximum():
-            self._set_range(min(self.spec.minimum, value), max(self.spec.maximum, value))
-        if round(shown, self.decimals()) != round(self.value(), self.decimals()):
-            self.setValue(shown)
-
-    def si_value(self) -> float:
-        """The shown value in SI (radians for angles)."""
-        return self.system.to_si(self.value(), self.spec.quantity)
-
-
-class ChoiceBox(_FieldBehaviour, QComboBox):
-    """A combo box of (text, value) choices that turns with the wheel only when focused."""
-
-    def __init__(self, choices: tuple[tuple[str, str], ...],
-                 parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
-        for text, value in choices:
-            self.addItem(text, value)
-            self.setItemData(self.count() - 1, text, Qt.ItemDataRole.ToolTipRole)
-        # Long choices are elided in a narrow dock; the popup shows them whole.
-        self.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
-        self.setMinimumContentsLength(10)
-        view = self.view()
-        view.setMinimumWidth(view.sizeHintForColumn(0) + 2 * view.frameWidth() + 8)
-
-    def value(self) -> str:
-        """The current choice's value (e.g. ``"leading"``)."""
-        return str(self.currentData())
-
-    def show_value(self, value: str) -> None:
-        """Select the choice ``value`` (none if it is not one of them)."""
-        self.setCurrentIndex(self.findData(value))
 
 
 class ParametersPanel(QWidget):
@@ -361,7 +146,7 @@ class ParametersPanel(QWidget):
         form.addRow(label, widget)
 
     def _add_number(self, form: QFormLayout, path: str) -> QuantitySpinBox:
-        spec = _SPECS[path]
+        spec = NUMBER_SPECS[path]
         spin = QuantitySpinBox(spec)
         spin.valueChanged.connect(lambda _value, s=spin: self._on_number_edited(s))
         self._add(form, path, spec.label, spin, spec.tip)
@@ -634,8 +419,6 @@ def _panel_fields(case: Case) -> tuple[object, ...]:
     """What of ``case`` the panel shows: every field but :data:`_SHOWN_ELSEWHERE`."""
     return tuple(getattr(case, f.name) for f in fields(case) if f.name not in _SHOWN_ELSEWHERE)
 
-
-_SPECS: dict[str, NumberSpec] = {spec.path: spec for spec in NUMBERS}
 
 _DERIVED: dict[str, Callable[[Case], float]] = {
     "occupant.lateral": lambda case: case.occupant.lateral,

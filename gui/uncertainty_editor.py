@@ -36,8 +36,8 @@ from otm.core import Case, Problem
 from otm.core.analysis.uncertainty_specs import DISTRIBUTIONS, EXAMPLE_UNCERTAINTY
 from otm.core.model.units import Quantity, UnitSystem
 
+from .case_field_widgets import INVALID_COLOR
 from .document import Document
-from .parameters import INVALID_COLOR
 from .solutions_table import display_units
 from .uncertainty_inputs import (
     COLUMNS,

@@ -25,7 +25,7 @@ from otm.core.model.edit import get_field
 from otm.core.model.uncertainty_block import key_quantity
 from otm.core.model.units import Quantity, UnitSystem
 
-from .parameters import NUMBERS
+from .case_numbers import NUMBERS
 
 
 @dataclass(frozen=True)
