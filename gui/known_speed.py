@@ -17,7 +17,7 @@ from PySide6.QtWidgets import QLineEdit, QWidget
 from otm.core.files.tables import format_number
 from otm.core.model.units import UnitSystem
 
-from .template_model import parse_value
+from .typed_value import parse_value
 
 
 class KnownSpeedEdit(QLineEdit):

@@ -52,7 +52,8 @@ from otm.core.model.edit import delete_templates, insert_templates, move_templat
 
 from .document import Document, moved_drafts
 from .plausibility import WARNING_TEXT, WARNING_TIP, summary, warnings_of
-from .template_model import PROBLEM_TEXT, TemplateTableModel
+from .template_marks import PROBLEM_TEXT
+from .template_model import TemplateTableModel
 from .template_view import TemplateTableView, parse_block
 
 PATH_INPUTS = (("Δs, y", "ds_y"), ("x, y", "xy"))

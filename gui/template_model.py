@@ -12,13 +12,10 @@ The μ column is the drag factor of the interval arriving at each template
 clearing a cell gives the interval the case's drag factor back.
 
 Everything is shown in the case's unit system (:mod:`otm.core.model.units`) and stored
-in SI: typed text is parsed here, in display units, and written through
-:meth:`otm.gui.document.Document.edit` with :func:`otm.core.model.edit.set_template_values`.
-A text that is not a number becomes a *draft* of the document (shown red,
-listed as a problem, never lost), in the same undoable edit as the numbers
-typed or pasted with it. An empty cell is NaN in the case, the way
-:func:`otm.core.model.edit.set_template_values` leaves cells that nothing filled: it is
-shown empty and red ("is empty") and counts as one undoable edit.
+in SI: typed text is parsed (:mod:`otm.gui.typed_value`) in display units and
+written as one undoable edit (:mod:`otm.gui.template_edits`); the cells' colours
+and tooltips come from :mod:`otm.gui.template_marks`, a repaint's answers from
+:mod:`otm.gui.template_grid`.
 """
 
 from __future__ import annotations
@@ -34,98 +31,25 @@ from PySide6.QtCore import (
     QPersistentModelIndex,
     Qt,
 )
-from PySide6.QtGui import QColor, QFont, QGuiApplication, QPalette
 
 from otm.core import Case, Problem
 from otm.core.analysis.plausibility import PlausibilityWarning
 from otm.core.files.tables import Column, format_number, table1_sums, template_columns
-from otm.core.model.edit import OPTIONAL_TEMPLATE_FIELDS, TEMPLATE_FIELDS, set_template_values
-from otm.core.model.units import SI, US, Quantity, UnitSystem, tidy, unit_system
+from otm.core.model.edit import OPTIONAL_TEMPLATE_FIELDS, TEMPLATE_FIELDS
+from otm.core.model.units import US, UnitSystem, unit_system
 
+from . import template_marks as looks
 from .document import Document
-from .plausibility import WARNING_TEXT, warnings_of
+from .template_columns import has_segments, header_text, header_tip, input_keys
+from .template_edits import write_typed
+from .template_grid import ALIGNMENT, PAINT_ROLES, Grid, TypedTexts, build_grid, changed_runs
+from .template_marks import CellMarks, problem_message
+from .typed_value import full_text, parse_value, same_number
 
 AnyIndex = QModelIndex | QPersistentModelIndex
 
-PROBLEM_BACKGROUND = QColor(255, 218, 218)
-"""Background of a cell that validation flags or whose text is not a number."""
-
-PROBLEM_TEXT = QColor(176, 0, 0)
-"""Text colour of such a cell."""
-
-WARNING_BACKGROUND = QColor(255, 236, 204)
-"""Background of a cell that a plausibility warning names (amber, not red)."""
-
-EMPTY_MESSAGE = "is empty"
-"""What a problem says about a template cell that holds no number (NaN)."""
-
-_NAN_MESSAGE = f"{math.nan!r} is not a finite number"
-"""What validation says of a NaN (a file's own message, such as ``"abc" is not
-a number``, is shown as it is)."""
-
-
-def has_segments(case: Case) -> bool:
-    """Whether a template of ``case`` has a drag factor of its own."""
-    return any(tp.drag_factor is not None for tp in case.templates)
-
-
-def input_keys(path_input: str) -> tuple[str, ...]:
-    """The template fields a user types for ``path_input`` ("ds_y" or "xy"); the
-    last, the interval's drag factor μ, may be left blank (the case's)."""
-    lead = "x" if path_input == "xy" else "ds"
-    return (lead, "y", "roll", "yaw", "drag_factor")
-
-
-def full_text(value: float | None) -> str:
-    """``value`` (display units) with all its meaningful digits: ``30.1``, not
-    ``30.099999999999998``; "" when there is no number."""
-    if value is None or not math.isfinite(value):
-        return ""
-    text = f"{tidy(value, 12):.12g}"
-    return "0" if text == "-0" else text
-
-
-def parse_value(text: str, quantity: Quantity, system: UnitSystem) -> float | None:
-    """The SI value of a typed cell text, NaN for an empty text, None if it is no number.
-
-    The number is in ``system``'s display unit; a unit suffix of either unit
-    system converts from that one (``9.2 m`` in a case in feet, ``-45°``).
-    A decimal comma (``-1,86``) and the typographic minus of a PDF (``−1.86``)
-    are read too.
-    """
-    t = text.replace("\u2212", "-").replace("\u00a0", " ").strip()
-    if not t:
-        return math.nan
-    shown_in = system
-    for candidate in (system, SI if system is US else US):
-        label = candidate.label(quantity)
-        if label and t.endswith(label):
-            t, shown_in = t[: -len(label)].strip(), candidate
-            break
-    else:
-        if quantity in ("angle", "rate") and t.endswith("°"):
-            t = t[:-1].strip()
-    if "," in t and "." not in t and t.count(",") == 1:
-        t = t.replace(",", ".")
-    try:
-        number = float(t)
-    except ValueError:
-        return None
-    if not math.isfinite(number):
-        return None
-    return shown_in.to_si(number, quantity)
-
-
 _READ_ONLY = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
 _EDITABLE = _READ_ONLY | Qt.ItemFlag.ItemIsEditable
-_PAINT_ROLES = frozenset(int(r) for r in (
-    Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.TextAlignmentRole,
-    Qt.ItemDataRole.BackgroundRole, Qt.ItemDataRole.ForegroundRole, Qt.ItemDataRole.FontRole))
-_POINT, _TYPED, _DERIVED = range(3)
-"""What a template column holds: the point's number, a typed input, a computed number."""
-
-_DISPLAY = int(Qt.ItemDataRole.DisplayRole)
-_ALIGNMENT = int(Qt.ItemDataRole.TextAlignmentRole)
 _OTHER_ROLES = frozenset(int(r) for r in (Qt.ItemDataRole.EditRole, Qt.ItemDataRole.ToolTipRole))
 
 
@@ -146,14 +70,12 @@ class TemplateTableModel(QAbstractTableModel):
         """Whether the user asked for the μ column (a case with segments always has it)."""
         self._columns = self._columns_of(self._case)
         self._system = self._system_of(self._case)
-        self._problems: dict[tuple[int, str], list[str]] = {}
-        self._warned: dict[tuple[int, str], list[str]] = {}
-        """Plausibility warnings by (row, field), once the case is solved."""
-        self._grid: dict[int, list[list[Any]]] | None = None
-        self._shown: dict[int, list[list[Any]]] | None = None
+        self._marks = CellMarks()
+        self._grid: Grid | None = None
+        self._shown: Grid | None = None
         """The grid the views were last told about (None: unknown, all changed)."""
-        self._typed_texts: dict[tuple[object, ...], dict[str, str]] = {}
-        """Each row's typed cells' texts, by (row, template, units, entry form, drafts)."""
+        self._typed_texts: TypedTexts = {}
+        """The typed cells' texts of the grid's rows, reused by the next grid."""
         self._sums: tuple[object, tuple[object, ...], dict[int, list[Any]]] | None = None
         """The Σ row's cells: (the result, what else they depend on, the cells)."""
         self._collect_problems()
@@ -226,13 +148,10 @@ class TemplateTableModel(QAbstractTableModel):
         if not 0 <= section < len(self._columns):
             return None
         col = self._columns[section]
-        if role == Qt.ItemDataRole.DisplayRole:  # symbol above unit keeps columns narrow
-            unit = col.unit(self._system)
-            return f"{col.symbol}\n({unit})" if unit else col.symbol
+        if role == Qt.ItemDataRole.DisplayRole:
+            return header_text(col, self._system)
         if role == Qt.ItemDataRole.ToolTipRole:
-            kind = "typed" if self.is_input_column(section) else "computed (read-only)"
-            unit = col.unit(self._system)
-            return f"{col.name}{f' [{unit}]' if unit else ''}; {kind}"
+            return header_tip(col, self._system, self.is_input_column(section))
         return None
 
     def flags(self, index: AnyIndex) -> Qt.ItemFlag:
@@ -249,7 +168,7 @@ class TemplateTableModel(QAbstractTableModel):
         if not index.isValid():
             return None
         role = int(role)
-        if role in _PAINT_ROLES:
+        if role in PAINT_ROLES:
             if self._grid is None:
                 self._grid = self._build_grid()
             return self._grid[role][index.row()][index.column()]
@@ -269,83 +188,22 @@ class TemplateTableModel(QAbstractTableModel):
                     lengths[c] = len(str(text))
         return lengths
 
-    def _build_grid(self) -> dict[int, list[list[Any]]]:
+    def _build_grid(self) -> Grid:
         """Text, alignment, colours and font of every cell, in one pass.
 
         The same answers as :meth:`_data` gives one cell at a time (the tests
         compare the two), without a Python call per cell and role.
         """
-        columns = self._columns
         count = self.template_count
-        inputs = set(input_keys(self._case.path_input))
-        drafts = self.document.drafts
         result = self.document.result
         derived = result.templates if result is not None and \
             len(result.templates) == count else None
         faded = result is not None and (self.document.stale or result.case is not self._case)
-        palette = QGuiApplication.palette()
-        window = palette.color(QPalette.ColorRole.Window)
-        disabled = palette.color(QPalette.ColorGroup.Disabled, QPalette.ColorRole.Text)
-        right = Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter
-        italic = QFont(QGuiApplication.font())
-        italic.setItalic(True)
-        grid: dict[int, list[list[Any]]] = {role: [] for role in _PAINT_ROLES}
-        display, align, back, fore, font = (grid[int(r)] for r in (
-            Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.TextAlignmentRole,
-            Qt.ItemDataRole.BackgroundRole, Qt.ItemDataRole.ForegroundRole,
-            Qt.ItemDataRole.FontRole))
-        system = self._system
-        row_drafts: dict[int, dict[str, str]] = {}
-        for (r, k), text in drafts.items():
-            row_drafts.setdefault(r, {})[k] = text
-        typed_cache = self._typed_texts
-        self._typed_texts = {}
-        kinds = [(col, _POINT if col.key == "point" else _TYPED if col.key in inputs
-                  else _DERIVED) for col in columns]
-        # A computed number from an older result is shaded (grey, italic).
-        plain_backs = [None if kind == _TYPED else window for _, kind in kinds]
-        plain_fores = [disabled if faded and kind == _DERIVED else None for _, kind in kinds]
-        plain_fonts = [italic if faded and kind == _DERIVED else None for _, kind in kinds]
-        for row in range(count):
-            template = self._case.templates[row]
-            # An edit changes one template: the others' typed texts are reused.
-            here = row_drafts.get(row, {})
-            typed_key = (row, template, system.name, self._case.path_input, self._mu_wanted,
-                         tuple(sorted(here.items())))
-            typed_texts = typed_cache.get(typed_key)
-            if typed_texts is None:
-                typed_texts = {}
-                for col in columns:
-                    if col.key in inputs:
-                        draft = here.get(col.key)
-                        value = getattr(template, col.key)
-                        typed_texts[col.key] = draft if draft is not None else "" \
-                            if value is None or not math.isfinite(value) else \
-                            format_number(system.from_si(value, col.quantity), col.decimals)
-            self._typed_texts[typed_key] = typed_texts
-            shown = derived[row] if derived is not None else None
-            display.append([
-                str(row) if kind == _POINT else typed_texts[col.key] if kind == _TYPED
-                else "—" if shown is None else format_number(col.value(shown, system),
-                                                             col.decimals)
-                for col, kind in kinds])
-            if not any(self._problems.get((row, col.key)) or self._warned.get((row, col.key))
-                       for col in columns):
-                back.append(plain_backs)  # rows without problems share their looks
-                fore.append(plain_fores)
-                font.append(plain_fonts)
-                continue
-            bad = [bool(self._problems.get((row, col.key))) for col in columns]
-            odd = [bool(self._warned.get((row, col.key))) for col in columns]
-            back.append([PROBLEM_BACKGROUND if b else WARNING_BACKGROUND if w else v
-                         for b, w, v in zip(bad, odd, plain_backs, strict=True)])
-            fore.append([PROBLEM_TEXT if b else WARNING_TEXT if w else v
-                         for b, w, v in zip(bad, odd, plain_fores, strict=True)])
-            font.append(list(plain_fonts))
-        for role, cells in self._sum_row_cells(count).items():
-            grid[role].append(cells)
-        align.extend([[Qt.AlignmentFlag.AlignCenter if c.key == "point" else right
-                       for c in columns]] * (count + 1))
+        grid, self._typed_texts = build_grid(
+            self._case, self._columns, self._system,
+            inputs=set(input_keys(self._case.path_input)), mu_wanted=self._mu_wanted,
+            drafts=self.document.drafts, derived=derived, faded=faded, marks=self._marks,
+            typed_cache=self._typed_texts, sum_cells=self._sum_row_cells(count))
         return grid
 
     def _sum_row_cells(self, count: int) -> dict[int, list[Any]]:
@@ -357,7 +215,7 @@ class TemplateTableModel(QAbstractTableModel):
         if self._sums is None or self._sums[0] is not result or self._sums[1] != key:
             indexes = [self.index(count, c) for c in range(len(self._columns))]
             self._sums = (result, key, {role: [self._data(index, role) for index in indexes]
-                                        for role in _PAINT_ROLES if role != _ALIGNMENT})
+                                        for role in PAINT_ROLES if role != ALIGNMENT})
         return self._sums[2]
 
     def _data(self, index: AnyIndex, role: int) -> Any:
@@ -374,30 +232,13 @@ class TemplateTableModel(QAbstractTableModel):
         if role == Qt.ItemDataRole.ToolTipRole:
             return self._tooltip(row, column)
         if role == Qt.ItemDataRole.BackgroundRole:
-            if self._cell_problems(row, col):
-                return PROBLEM_BACKGROUND
-            if self._cell_warnings(row, col):
-                return WARNING_BACKGROUND
-            if not self.is_input(index):
-                return QGuiApplication.palette().color(QPalette.ColorRole.Window)
-            return None
+            return looks.background(bool(self._cell_problems(row, col)),
+                                    bool(self._cell_warnings(row, col)), self.is_input(index))
         if role == Qt.ItemDataRole.ForegroundRole:
-            if self._cell_problems(row, col):
-                return PROBLEM_TEXT
-            if self._cell_warnings(row, col):
-                return WARNING_TEXT
-            if self._faded(row, col):
-                return QGuiApplication.palette().color(
-                    QPalette.ColorGroup.Disabled, QPalette.ColorRole.Text)
-            return None
+            return looks.foreground(bool(self._cell_problems(row, col)),
+                                    bool(self._cell_warnings(row, col)), self._faded(row, col))
         if role == Qt.ItemDataRole.FontRole:
-            bold, italic = row == self.sum_row, self._faded(row, col)
-            if not (bold or italic):
-                return None
-            font = QFont(QGuiApplication.font())
-            font.setBold(bold)
-            font.setItalic(italic)
-            return font
+            return looks.font(row == self.sum_row, self._faded(row, col))
         return None
 
     def setData(self, index: AnyIndex, value: Any,  # noqa: N802
@@ -482,25 +323,17 @@ class TemplateTableModel(QAbstractTableModel):
 
     def _tooltip(self, row: int, column: int) -> str:
         col = self._columns[column]
-        messages = self._cell_problems(row, col) or [
-            f"Warning: {m}" for m in self._cell_warnings(row, col)]
-        if messages:
-            return "\n".join(messages)
-        if col.key == "point":
-            return "the sums over all templates" if row == self.sum_row else col.name
-        text = self.cell_text(row, column)
-        unit = col.unit(self._system)
-        tip = f"{col.name}: {text} {unit}".rstrip() if text else col.name
-        if self._faded(row, col):
-            tip += "\n(from the last result that solved; the case has changed since)"
-        return tip
+        return looks.tooltip(col, self._system, self.cell_text(row, column),
+                             problems=self._cell_problems(row, col),
+                             warnings=self._cell_warnings(row, col),
+                             sums=row == self.sum_row, faded=self._faded(row, col))
 
     # Problems ------------------------------------------------------------
     def _cell_problems(self, row: int, col: Column) -> list[str]:
-        return self._problems.get((row, col.key), []) if row < self.template_count else []
+        return self._marks.problems.get((row, col.key), []) if row < self.template_count else []
 
     def _cell_warnings(self, row: int, col: Column) -> list[str]:
-        return self._warned.get((row, col.key), []) if row < self.template_count else []
+        return self._marks.warnings.get((row, col.key), []) if row < self.template_count else []
 
     def problem_text(self, problem: Problem | PlausibilityWarning) -> str:
         """How a problem (or a warning) reads in a list: ``template 3, Δs: must be
@@ -513,22 +346,12 @@ class TemplateTableModel(QAbstractTableModel):
     def problem_message(self, problem: Problem | PlausibilityWarning) -> str:
         """The problem's message; "is empty" for a template cell without a number."""
         if problem.row is not None and problem.field in TEMPLATE_FIELDS:
-            value = self.input_value(problem.row, problem.field)
-            draft = self.document.drafts.get((problem.row, problem.field))
-            if draft is None and value is not None and math.isnan(value) \
-                    and problem.message == _NAN_MESSAGE:
-                return EMPTY_MESSAGE
+            return problem_message(problem, self.input_value(problem.row, problem.field),
+                                   self.document.drafts.get((problem.row, problem.field)))
         return problem.message
 
     def _collect_problems(self) -> None:
-        self._problems = {}
-        for p in self.document.problems:
-            if p.row is not None and p.field is not None:
-                self._problems.setdefault((p.row, p.field), []).append(self.problem_message(p))
-        self._warned = {}
-        for w in warnings_of(self.document):
-            if w.row is not None and w.field is not None:
-                self._warned.setdefault((w.row, w.field), []).append(w.message)
+        self._marks.collect(self.document, self.problem_message)
 
     # Writing cells -------------------------------------------------------
     def parse(self, text: str, column: int) -> float | None:
@@ -544,47 +367,17 @@ class TemplateTableModel(QAbstractTableModel):
         exact stored value alone, so copy and paste never drift. Returns
         True if anything changed.
         """
-        case = self._case
-        values: list[tuple[int, str, float]] = []
-        good: list[tuple[int, str]] = []
-        bad: list[tuple[int, str, str]] = []
-        for row, column, typed in cells:
-            if row < 0 or not self.is_input_column(column):
-                continue
-            key = self._columns[column].key
-            value = self.parse(typed, column)
-            if value is None:
-                bad.append((row, key, typed))
-                if row >= len(case.templates):
-                    values.append((row, key, math.nan))  # the row must exist for the draft
-                continue
-            good.append((row, key))
-            if not self._same(row, column, value):
-                values.append((row, key, value))
-        drafts = self.document.drafts
-        changes = bool(values) or any(k in drafts for k in good) or \
-            any(drafts.get((r, k)) != t for r, k, t in bad)
-        if changes:  # the numbers and the texts that are none, one step
-            after = set_template_values(case, values) if values else case
-            for row, key in good:
-                drafts.pop((row, key), None)
-            drafts.update(((row, key), typed) for row, key, typed in bad)
-            self.document.edit(after, text, drafts=drafts)
-        return changes
+        typed = ((row, self._columns[column].key, self.parse(t, column), t)
+                 for row, column, t in cells if row >= 0 and self.is_input_column(column))
+        return write_typed(self.document, self._case, typed, self._same, text)
 
-    def _same(self, row: int, column: int, value: float) -> bool:
+    def _same(self, row: int, key: str, value: float) -> bool:
         """Whether SI ``value`` is what the cell holds, to the digits it shows in full."""
-        if row >= self.template_count:
+        column = self.column_of(key)
+        if row >= self.template_count or column is None:
             return False
-        key = self._columns[column].key
-        old = self.input_value(row, key)
-        if old is None:  # a blank μ typed blank again
-            return key in OPTIONAL_TEMPLATE_FIELDS and math.isnan(value)
-        if math.isnan(old) or math.isnan(value):
-            return math.isnan(old) and math.isnan(value)
-        quantity = self._columns[column].quantity
-        return full_text(self._system.from_si(old, quantity)) == \
-            full_text(self._system.from_si(value, quantity))
+        return same_number(self.input_value(row, key), value, self._columns[column].quantity,
+                           self._system, key in OPTIONAL_TEMPLATE_FIELDS)
 
     # The μ column -----------------------------------------------------------
     def _columns_of(self, case: Case) -> tuple[Column, ...]:
@@ -661,24 +454,9 @@ class TemplateTableModel(QAbstractTableModel):
             self._grid = self._build_grid()
         new, old = self._grid, self._shown
         self._shown = new
-        if old is None or len(old[_DISPLAY]) != rows or len(old[_DISPLAY][0]) != columns:
+        runs = changed_runs(new, old, rows, columns)
+        if runs is None:
             self.dataChanged.emit(self.index(0, 0), self.index(rows - 1, columns - 1))
             return
-        changed = [[False] * columns for _ in range(rows)]
-        for role, cells in new.items():
-            before = old[role]
-            for row in range(rows):
-                if cells[row] != before[row]:  # one C-level comparison per unchanged row
-                    flags = changed[row]
-                    for column, (a, b) in enumerate(zip(cells[row], before[row], strict=True)):
-                        if a != b:
-                            flags[column] = True
-        for column in range(columns):
-            start = None  # first row of a run of changed cells in this column
-            for row in range(rows + 1):
-                hit = row < rows and changed[row][column]
-                if hit and start is None:
-                    start = row
-                elif not hit and start is not None:
-                    self.dataChanged.emit(self.index(start, column), self.index(row - 1, column))
-                    start = None
+        for column, first, last in runs:
+            self.dataChanged.emit(self.index(first, column), self.index(last, column))

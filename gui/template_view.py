@@ -38,7 +38,8 @@ from PySide6.QtWidgets import (
 
 from otm.core.model.units import US, Quantity
 
-from .template_model import TemplateTableModel, parse_value
+from .template_model import TemplateTableModel
+from .typed_value import parse_value
 
 
 def parse_block(text: str) -> list[list[str]]:

@@ -103,7 +103,7 @@ def _broken_example(tmp_path):
 
 def test_a_case_file_with_problems_opens_with_them_marked_and_can_be_fixed(window, qtbot,
                                                                           tmp_path):
-    from otm.gui.template_model import PROBLEM_BACKGROUND
+    from otm.gui.template_marks import PROBLEM_BACKGROUND
 
     path, data = _broken_example(tmp_path)
     assert window.open_path(path)
@@ -676,7 +676,7 @@ def test_a_workbook_with_problems_opens_with_them_marked_and_can_be_fixed(window
     with each problem named by its sheet and cell, the table's cell marked, and
     solves once the cells are fixed."""
     from otm.core.model.units import FOOT
-    from otm.gui.template_model import PROBLEM_BACKGROUND
+    from otm.gui.template_marks import PROBLEM_BACKGROUND
 
     path, ds_cell, cg_cell = _broken_workbook(tmp_path)
     assert window.open_path(path)

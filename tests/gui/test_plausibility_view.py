@@ -19,7 +19,7 @@ from otm.gui.main_window import MainWindow
 from otm.gui.parameters import ParametersPanel
 from otm.gui.plausibility import WARNING_COLOR, WARNING_TEXT, warnings_of
 from otm.gui.template_editor import TemplateEditor
-from otm.gui.template_model import PROBLEM_TEXT, WARNING_BACKGROUND
+from otm.gui.template_marks import PROBLEM_TEXT, WARNING_BACKGROUND
 
 
 def settle(qtbot, document):

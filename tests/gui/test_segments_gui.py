@@ -15,7 +15,7 @@ from otm.gui.document import Document
 from otm.gui.main_window import MainWindow
 from otm.gui.parameters import ParametersPanel
 from otm.gui.template_editor import TemplateEditor
-from otm.gui.template_model import PROBLEM_BACKGROUND
+from otm.gui.template_marks import PROBLEM_BACKGROUND
 from tests.gui.test_template_editor import col, settle, text, type_into
 
 BACKGROUND = Qt.ItemDataRole.BackgroundRole

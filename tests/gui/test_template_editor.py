@@ -15,7 +15,8 @@ from otm.core.files.tables import template_columns
 from otm.core.model.edit import set_field
 from otm.core.model.units import FOOT
 from otm.gui.template_editor import TemplateEditor
-from otm.gui.template_model import PROBLEM_BACKGROUND, PROBLEM_TEXT, parse_value
+from otm.gui.template_marks import PROBLEM_BACKGROUND, PROBLEM_TEXT
+from otm.gui.typed_value import parse_value
 from tests.core.paper import TABLE1
 
 DISPLAY = Qt.ItemDataRole.DisplayRole
@@ -386,13 +387,14 @@ def test_painted_cells_match_the_cell_by_cell_answers(document, qtbot):
     from PySide6.QtCore import Qt
 
     from otm.core.model.edit import set_template_values
-    from otm.gui.template_model import _PAINT_ROLES, TemplateTableModel
+    from otm.gui.template_grid import PAINT_ROLES
+    from otm.gui.template_model import TemplateTableModel
 
     model = TemplateTableModel(document)
     document.edit(set_template_values(document.case, [(4, "ds", -1.0)]), "bad ds")
     document.set_draft(2, "y", "abc")
     grid = model._build_grid()
-    for role in _PAINT_ROLES:
+    for role in PAINT_ROLES:
         for r in range(model.rowCount()):
             for c in range(model.columnCount()):
                 expected = model._data(model.index(r, c), Qt.ItemDataRole(role))
@@ -491,7 +493,7 @@ def test_undoing_a_paste_takes_its_invalid_cells_back_too(qtbot, editor, documen
     assert table_texts(editor, ["ds", "y", "roll", "yaw"]) == rows_before
     settle(qtbot, document)
     assert not document.problems
-    assert not editor.model._problems
+    assert not editor.model._marks.problems
     document.undo_stack.redo()
     assert document.drafts == {(4, "y"): "abc", (5, "roll"): "?"}
     assert text(editor, 4, "ds") == "20.0"
