@@ -257,12 +257,12 @@ def test_wheel_over_an_unfocused_spin_box_scrolls_instead(qtbot, panel, document
     assert document.case.vehicle.drag_factor == 0.5
 
 
-def test_panel_fits_a_narrow_dock_and_scrolls(qtbot, panel):
+def test_panel_fits_a_narrow_dock_and_scrolls(qtbot, panel, tmp_path):
     panel.show()
     qtbot.waitExposed(panel)
     bar = panel.scroll_area.verticalScrollBar()
     qtbot.waitUntil(lambda: not bar.isVisible())  # 340 × 900: everything shows
-    panel.grab().save("/tmp/parameters_340x900.png")
+    assert panel.grab().save(str(tmp_path / "parameters_340x900.png"))  # for review
     panel.resize(300, 500)
     qtbot.waitUntil(bar.isVisible)  # taller than the dock: it scrolls
     content = panel.scroll_area.widget()
