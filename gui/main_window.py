@@ -16,6 +16,7 @@ help_dialogs.py the Help menu's dialogs.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from PySide6.QtCore import QMimeData, Qt, QTimer
 from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDropEvent
@@ -32,17 +33,19 @@ from .document import Document
 from .labels import SteadyLabel
 from .lazy_panel import LazyPanel
 from .occupant_bar import OccupantBar
-from .parameters import ParametersPanel
 from .plots import PlotsPanel
-from .scene_view import ScenePanel
 from .selection import Selection
 from .solutions_table import SolutionsTable
 from .template_editor import TemplateEditor
 from .trajectory import TrajectoryPanel
-from .uncertainty_panel import UncertaintyPanel
 from .window_layout import add_dock
 from .window_menus import WindowMenus
 from .window_status import show_status, show_title
+
+if TYPE_CHECKING:  # imported where first built (see _build_hidden): out of sight at start
+    from .parameters import ParametersPanel
+    from .scene_view import ScenePanel
+    from .uncertainty_panel import UncertaintyPanel
 
 LEFT = Qt.DockWidgetArea.LeftDockWidgetArea
 
@@ -71,9 +74,12 @@ class MainWindow(QMainWindow):
         self.solutions = SolutionsTable(self.document, self.selection)
         self.trajectory = TrajectoryPanel(self.document, self.selection)
         # Out of sight at start-up: built when first shown or asked for.
-        self._parameters = LazyPanel(lambda: ParametersPanel(self.document))
-        self._uncertainty = LazyPanel(lambda: UncertaintyPanel(self.document, self.selection))
-        self._scene = LazyPanel(lambda: ScenePanel(self.document), on_built=self._link_scene)
+        self._parameters: LazyPanel[ParametersPanel] = LazyPanel(
+            lambda: _build_hidden(self, "parameters"))
+        self._uncertainty: LazyPanel[UncertaintyPanel] = LazyPanel(
+            lambda: _build_hidden(self, "uncertainty"))
+        self._scene: LazyPanel[ScenePanel] = LazyPanel(
+            lambda: _build_hidden(self, "scene"), on_built=self._link_scene)
         self.centre = QTabWidget()
         self.centre.setObjectName("centreTabs")
         self.centre.setDocumentMode(True)
@@ -393,3 +399,21 @@ def show_soon(window: MainWindow, path: Path | None) -> None:
             window.open_path(path)
 
     QTimer.singleShot(0, start)
+
+
+def _build_hidden(window: MainWindow, name: str) -> Any:
+    """The Case tab's, the Uncertainty tab's or the Scene tab's panel of
+    ``window``. Their modules are imported here, when the panel is first
+    shown or asked for: at start-up, where none is seen, they cost about
+    40 ms."""
+    if name == "parameters":
+        from .parameters import ParametersPanel
+
+        return ParametersPanel(window.document)
+    if name == "uncertainty":
+        from .uncertainty_panel import UncertaintyPanel
+
+        return UncertaintyPanel(window.document, window.selection)
+    from .scene_view import ScenePanel
+
+    return ScenePanel(window.document)

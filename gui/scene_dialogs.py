@@ -14,6 +14,7 @@ import dataclasses
 import math
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from PySide6.QtGui import QAction, QImageReader
 from PySide6.QtWidgets import (
@@ -39,7 +40,9 @@ from otm.core.model.scene import PointLayer, Underlay, world_file_map
 from otm.core.model.scene_points import Frame, case_from_points, default_frame, sort_points
 from otm.core.model.units import FOOT
 
-from .scene_view import ScenePanel
+if TYPE_CHECKING:  # the Scene view is built, and its module imported, when first seen
+    from .scene_view import ScenePanel
+
 
 IMAGE_FILTER = "Images (*.png *.jpg *.jpeg *.tif *.tiff);;All files (*)"
 POINTS_FILTER = ("Point files and drawings (*.csv *.txt *.pnt *.xyz *.dxf);;"
@@ -198,7 +201,7 @@ class SceneMenu(QMenu):
     @property
     def panel(self) -> ScenePanel:
         """The Scene view the menu acts on (``panel``, or what it returns)."""
-        return self._panel if isinstance(self._panel, ScenePanel) else self._panel()
+        return self._panel() if callable(self._panel) else self._panel
 
     def _add(self, text: str, slot: object) -> QAction:
         action = self.addAction(text)
