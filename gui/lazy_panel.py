@@ -12,7 +12,6 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Generic, TypeVar
 
-from PySide6.QtCore import QSize
 from PySide6.QtGui import QShowEvent
 from PySide6.QtWidgets import QDockWidget, QVBoxLayout, QWidget
 
@@ -28,14 +27,12 @@ class LazyPanel(QWidget, Generic[P]):
     dock first comes into view instead (:meth:`build_when_seen`).
     """
 
-    def __init__(self, build: Callable[[], P], size_hint: QSize | None = None,
-                 on_built: Callable[[P], None] | None = None,
+    def __init__(self, build: Callable[[], P], on_built: Callable[[P], None] | None = None,
                  parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._on_show = True
         self._build = build
         self._built: P | None = None
-        self._size_hint = size_hint
         self._on_built = on_built
         self._layout = QVBoxLayout(self)
         self._layout.setContentsMargins(0, 0, 0, 0)
@@ -68,8 +65,3 @@ class LazyPanel(QWidget, Generic[P]):
         if self._on_show:
             self.panel()
         super().showEvent(event)
-
-    def sizeHint(self) -> QSize:  # noqa: N802 (Qt's name)
-        if self._built is not None:
-            return self._built.sizeHint()
-        return self._size_hint if self._size_hint is not None else super().sizeHint()

@@ -76,9 +76,9 @@ class Legend(pg.GraphicsWidgetAnchor, pg.GraphicsWidget):
         self.items: list[tuple[Any, LegendEntry]] = []
         self.columnCount = max(1, columns)
         self.offset = offset
-        self.font = QFont()
-        self.font.setPointSizeF(text_size)
-        self.metrics = QFontMetricsF(self.font)
+        self.text_font = QFont()
+        self.text_font.setPointSizeF(text_size)
+        self.metrics = QFontMetricsF(self.text_font)
         self.text_color = pg.mkColor(text_color)
         self.pen = pg.mkPen(pen) if pen is not None else None
         self.brush = pg.mkBrush(brush) if brush is not None else None
@@ -201,7 +201,7 @@ class Legend(pg.GraphicsWidgetAnchor, pg.GraphicsWidget):
             painter.setPen(self.pen if self.pen is not None else Qt.PenStyle.NoPen)
             painter.setBrush(self.brush if self.brush is not None else Qt.BrushStyle.NoBrush)
             painter.drawRect(self.boundingRect())
-        painter.setFont(self.font)
+        painter.setFont(self.text_font)
         ascent = self.metrics.ascent()
         text_top = (self.row_height - self.metrics.height()) / 2.0
         for at, entry in self._cells:

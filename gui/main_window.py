@@ -16,7 +16,7 @@ help_dialogs.py the Help menu's dialogs.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QMimeData, Qt, QTimer
 from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDropEvent
@@ -42,7 +42,7 @@ from .window_layout import add_dock
 from .window_menus import WindowMenus
 from .window_status import show_status, show_title
 
-if TYPE_CHECKING:  # imported where first built (see _build_hidden): out of sight at start
+if TYPE_CHECKING:  # imported where first built (the functions at the end)
     from .parameters import ParametersPanel
     from .scene_view import ScenePanel
     from .uncertainty_panel import UncertaintyPanel
@@ -74,12 +74,9 @@ class MainWindow(QMainWindow):
         self.solutions = SolutionsTable(self.document, self.selection)
         self.trajectory = TrajectoryPanel(self.document, self.selection)
         # Out of sight at start-up: built when first shown or asked for.
-        self._parameters: LazyPanel[ParametersPanel] = LazyPanel(
-            lambda: _build_hidden(self, "parameters"))
-        self._uncertainty: LazyPanel[UncertaintyPanel] = LazyPanel(
-            lambda: _build_hidden(self, "uncertainty"))
-        self._scene: LazyPanel[ScenePanel] = LazyPanel(
-            lambda: _build_hidden(self, "scene"), on_built=self._link_scene)
+        self._parameters = LazyPanel(lambda: _parameters_panel(self))
+        self._uncertainty = LazyPanel(lambda: _uncertainty_panel(self))
+        self._scene = LazyPanel(lambda: _scene_panel(self), on_built=self._link_scene)
         self.centre = QTabWidget()
         self.centre.setObjectName("centreTabs")
         self.centre.setDocumentMode(True)
@@ -401,19 +398,21 @@ def show_soon(window: MainWindow, path: Path | None) -> None:
     QTimer.singleShot(0, start)
 
 
-def _build_hidden(window: MainWindow, name: str) -> Any:
-    """The Case tab's, the Uncertainty tab's or the Scene tab's panel of
-    ``window``. Their modules are imported here, when the panel is first
-    shown or asked for: at start-up, where none is seen, they cost about
-    40 ms."""
-    if name == "parameters":
-        from .parameters import ParametersPanel
+# The hidden panels' modules are imported when the panel is first shown or asked
+# for: at start-up, where none of them is seen, they cost about 40 ms.
+def _parameters_panel(window: MainWindow) -> ParametersPanel:
+    from .parameters import ParametersPanel
 
-        return ParametersPanel(window.document)
-    if name == "uncertainty":
-        from .uncertainty_panel import UncertaintyPanel
+    return ParametersPanel(window.document)
 
-        return UncertaintyPanel(window.document, window.selection)
+
+def _uncertainty_panel(window: MainWindow) -> UncertaintyPanel:
+    from .uncertainty_panel import UncertaintyPanel
+
+    return UncertaintyPanel(window.document, window.selection)
+
+
+def _scene_panel(window: MainWindow) -> ScenePanel:
     from .scene_view import ScenePanel
 
     return ScenePanel(window.document)

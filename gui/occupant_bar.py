@@ -165,10 +165,6 @@ class OccupantBar(QWidget):
             return document.occupant, result
         return None
 
-    def results(self) -> list[Result | str]:
-        """Each occupant's result, or why it has none (its first problem), solved here."""
-        return occupant_results(self.document.whole_case, self._shown())
-
     def update_summary(self) -> None:
         """One line per occupant: its solutions' roll numbers and times, or its
         problem. The other occupants are solved on a worker thread; the line
