@@ -4,7 +4,8 @@ pyqtgraph's general items pay, on every ``setData`` and every paint, for
 options these views never use, and the scene asks each item for its bounds
 several times a paint. These draw the same things at a fraction of the cost:
 markers (:class:`Markers`), lines (:class:`Polyline`), texts at points
-(:class:`PointLabels`) and axes that keep their bounds (:class:`SteadyAxis`).
+(:class:`PointLabels`), vertical bands (:class:`Band`) and axes that keep
+their bounds (:class:`SteadyAxis`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,16 @@ import numpy as np
 import pyqtgraph as pg
 from numpy.typing import ArrayLike
 from PySide6.QtCore import QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPainterPath, QPen, QStaticText
+from PySide6.QtGui import (
+    QBrush,
+    QColor,
+    QFont,
+    QFontMetricsF,
+    QPainter,
+    QPainterPath,
+    QPen,
+    QStaticText,
+)
 from PySide6.QtWidgets import QStyleOptionGraphicsItem, QWidget
 
 from .pgutil import FloatArray, finite_path, padded_rect
@@ -72,6 +82,65 @@ class Polyline(pg.GraphicsObject):
         p.setRenderHint(QPainter.RenderHint.Antialiasing, bool(self.opts["antialias"]))
         p.setPen(self._pen)
         p.drawPath(self._path)
+
+
+class Band(pg.GraphicsObject):
+    """A fixed vertical band over the whole height of its view, from x = lo to hi.
+
+    What a LinearRegionItem that cannot be moved and has no pens draws, without
+    its two InfiniteLines: those are moved, bounded and painted on every
+    ``setRegion``, which an edit does to each solution's window.
+    """
+
+    def __init__(self, brush: QBrush) -> None:
+        super().__init__()
+        self._brush = brush
+        self._no_pen = QPen(Qt.PenStyle.NoPen)
+        self._region = (0.0, 0.0)
+        self._rect: QRectF | None = None
+
+    def getRegion(self) -> tuple[float, float]:  # noqa: N802 (LinearRegionItem's name)
+        """The band's ends (lo, hi) [x units], lo ≤ hi."""
+        return self._region
+
+    def setRegion(self, region: tuple[float, float]) -> None:  # noqa: N802
+        """Span the band from one x to the other (in either order)."""
+        lo, hi = sorted((float(region[0]), float(region[1])))
+        if (lo, hi) == self._region:
+            return
+        self.prepareGeometryChange()
+        self._region = (lo, hi)
+        self._rect = None
+        self.update()
+
+    def brush(self) -> QBrush:
+        """The band's fill."""
+        return self._brush
+
+    def setBrush(self, brush: QBrush) -> None:  # noqa: N802 (LinearRegionItem's name)
+        """Fill the band with ``brush``."""
+        self._brush = brush
+        self.update()
+
+    def viewTransformChanged(self) -> None:  # noqa: N802 (pyqtgraph's hook)
+        super().viewTransformChanged()  # forgets the view's rectangle
+        self.prepareGeometryChange()  # the band spans the view's height, which moved
+        self._rect = None
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 (Qt's name)
+        if self._rect is None:
+            view = self.viewRect()
+            if view is None:
+                return QRectF()
+            lo, hi = self._region
+            self._rect = QRectF(lo, view.top(), hi - lo, view.height()).normalized()
+        return self._rect
+
+    def paint(self, p: QPainter, option: QStyleOptionGraphicsItem,
+              widget: QWidget | None = None) -> None:
+        p.setBrush(self._brush)
+        p.setPen(self._no_pen)
+        p.drawRect(self.boundingRect())
 
 
 class SteadyAxis(pg.AxisItem):

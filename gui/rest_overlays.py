@@ -21,7 +21,7 @@ from otm.core.model.units import UnitSystem
 
 from .labels import ElidedLabel
 from .legend import Legend
-from .plot_items import Markers
+from .plot_items import Band, Markers
 from .plot_look import BLUE
 
 BAND_PLOTS = ("longitudinal", "lateral")
@@ -47,19 +47,14 @@ def baseline_summary(result: Result) -> str:
     return baseline_candidates(result).summary
 
 
-def _region(brush: tuple[int, int, int, int], z: float) -> pg.LinearRegionItem:
-    """A fixed vertical band over the whole height of a plot (no pen, no hover)."""
-    region = pg.LinearRegionItem(values=(0.0, 0.0), orientation="vertical", movable=False,
-                                 brush=pg.mkBrush(*brush), pen=pg.mkPen(None))
+def _region(brush: tuple[int, int, int, int], z: float) -> Band:
+    """A fixed vertical band over the whole height of a plot."""
+    region = Band(pg.mkBrush(*brush))
     region.setZValue(z)
-    for line in region.lines:
-        line.setPen(pg.mkPen(None))
-        line.setHoverPen(pg.mkPen(None))
-    region.setAcceptHoverEvents(False)
     return region
 
 
-def _keep_count(bands: list[pg.LinearRegionItem], count: int, item: pg.PlotItem,
+def _keep_count(bands: list[Band], count: int, item: pg.PlotItem,
                 brush: tuple[int, int, int, int], z: float) -> None:
     """Take bands off ``item`` or add new ones until there are ``count``."""
     while len(bands) > count:
@@ -93,9 +88,9 @@ class RestOverlays(QObject):
         self._legends = legends
         self._result: Result | None = None
         self._system: UnitSystem | None = None
-        self.window_bands: dict[str, list[pg.LinearRegionItem]] = {
+        self.window_bands: dict[str, list[Band]] = {
             name: [] for name in BAND_PLOTS}
-        self.uncertainty_bands: dict[str, list[pg.LinearRegionItem]] = {
+        self.uncertainty_bands: dict[str, list[Band]] = {
             name: [] for name in BAND_PLOTS}
         self.uncertainty_labels: dict[str, list[pg.TextItem]] = {name: [] for name in BAND_PLOTS}
         self.uncertainty_result: UncertaintyResult | None = None
@@ -104,7 +99,7 @@ class RestOverlays(QObject):
             name: pg.BarGraphItem(x=[0.0], height=[1.0], width=1.0,
                                   brush=pg.mkBrush(*BAND_RGB, 80), pen=pg.mkPen(None))
             for name in BAND_PLOTS}
-        self.baseline_bands: list[pg.LinearRegionItem] = []
+        self.baseline_bands: list[Band] = []
         self._baseline_visible = False
         for name in BAND_PLOTS:
             plots[name].getPlotItem().vb.sigRangeChanged.connect(

@@ -15,6 +15,7 @@ from PySide6.QtWidgets import QApplication
 
 from otm.core.model import edit
 from otm.core.model.units import FOOT
+from otm.gui.plot_items import Band
 from otm.gui.plot_look import PLOT_NAMES
 from otm.gui.plots import PlotsPanel
 
@@ -400,6 +401,36 @@ def test_each_solution_window_is_shaded_on_the_rest_plots(qtbot, panel, document
                                           document.case.rest.x + 500 * FOOT))
     assert document.result.solutions == ()
     assert panel.overlays.window_bands["longitudinal"] == []
+
+
+def test_a_band_paints_what_a_fixed_linear_region_paints_and_follows_the_view(qtbot):
+    def plot_with(band):
+        widget = pg.PlotWidget()
+        qtbot.addWidget(widget)
+        widget.resize(300, 200)
+        widget.getPlotItem().addItem(band, ignoreBounds=True)
+        widget.setRange(xRange=(0.0, 10.0), yRange=(-1.0, 1.0), padding=0.0)
+        widget.show()
+        qtbot.waitExposed(widget)
+        return widget
+
+    brush = pg.mkBrush(230, 159, 0, 45)
+    band = Band(brush)
+    band.setRegion((6.5, 2.25))  # either order
+    assert band.getRegion() == (2.25, 6.5)
+    region = pg.LinearRegionItem(values=(2.25, 6.5), movable=False, brush=brush,
+                                 pen=pg.mkPen(None))
+    for line in region.lines:
+        line.setPen(pg.mkPen(None))
+    ours, theirs = plot_with(band), plot_with(region)
+    assert ours.grab().toImage() == theirs.grab().toImage()
+    # The band spans the view's whole height after a pan, as the region does.
+    for widget in (ours, theirs):
+        widget.setRange(yRange=(5.0, 9.0), padding=0.0)
+    assert ours.grab().toImage() == theirs.grab().toImage()
+    rect = band.boundingRect()
+    assert (rect.left(), rect.right()) == (2.25, 6.5)
+    assert rect.top() == pytest.approx(5.0) and rect.bottom() == pytest.approx(9.0)
 
 
 # The project's words and menus -----------------------------------------------------

@@ -23,6 +23,7 @@ from otm.core.analysis.uncertainty_specs import EXAMPLE_UNCERTAINTY
 from otm.core.files.casefile import read_example
 from otm.core.model import edit
 from otm.core.model.units import FOOT
+from otm.gui.plot_items import Band
 from otm.gui.plots import PlotsPanel
 from otm.gui.uncertainty_inputs import COLUMNS, DIST_COLUMN
 from otm.gui.uncertainty_panel import UncertaintyPanel
@@ -294,7 +295,7 @@ def test_one_band_per_cluster_on_both_por_plots_and_none_removes_them(plots, mc_
         for band, cluster in zip(bands, mc_result.clusters, strict=True):
             p = cluster.percentiles["roll_number"]
             assert band.getRegion() == pytest.approx(sorted((abs(p.p05), abs(p.p95))))
-            assert not band.movable
+            assert not hasattr(band, "mouseDragEvent")  # pyqtgraph drags no item without one
         labels = [lab.toPlainText() for lab in plots.overlays.uncertainty_labels[name]]
         best = max(mc_result.clusters, key=lambda c: c.probability)
         assert f"{100 * best.probability:.0f}%" in labels
@@ -306,7 +307,7 @@ def test_one_band_per_cluster_on_both_por_plots_and_none_removes_them(plots, mc_
         assert plots.overlays.uncertainty_bands[name] == []
         items = plots.plots[name].getPlotItem().items
         # The solutions' own windows stay; no Monte Carlo band does.
-        assert not any(type(i).__name__ == "LinearRegionItem"
+        assert not any(isinstance(i, Band)
                        and i not in plots.overlays.window_bands[name] for i in items)
         sample = plots.overlays.uncertainty_legend_samples[name]
         assert plots.legends[name].getLabel(sample) is None
