@@ -31,6 +31,22 @@ def settle(*views: pg.PlotWidget | pg.ViewBox) -> None:
         box.prepareForPaint()
 
 
+def bounds_never_count(item: pg.GraphicsObject) -> None:
+    """Stop ``item``, added to its view with ``ignoreBounds``, telling the view
+    that its bounds moved.
+
+    pyqtgraph's items tell their view whenever they move (a cursor line, a
+    label put at a new place), and the view then works its auto-range out
+    again before the next paint, although an item added with ``ignoreBounds``
+    never counts in it: every edit that moved the cursors did so in every plot.
+    """
+    item.informViewBoundsChanged = _nothing  # type: ignore[method-assign]
+
+
+def _nothing() -> None:
+    return None
+
+
 def span(*values: ArrayLike) -> Span | None:
     """Smallest and largest finite value over all of ``values`` (None if there is none)."""
     lo, hi = math.inf, -math.inf

@@ -248,13 +248,19 @@ class Markers(pg.ScatterPlotItem):
         data["item"][...] = None  # pyqtgraph's SpotItems hold old records
         data["x"], data["y"] = xs, ys
         self.prepareGeometryChange()
-        view = self.getViewBox()
-        if view is not None and self in getattr(view, "addedItems", ()):
-            self.informViewBoundsChanged()  # its bounds count in the view's auto-range
+        self.informViewBoundsChanged()
         self.bounds = [None, None]
         self.invalidate()
         self.sigPlotChanged.emit(self)
         return True
+
+    def informViewBoundsChanged(self) -> None:  # noqa: N802 (pyqtgraph's name)
+        # Only markers whose bounds count in the view's auto-range (added without
+        # ignoreBounds) tell it: otherwise the view would work its range out again
+        # before the next paint for nothing.
+        view = self.getViewBox()
+        if view is not None and self in getattr(view, "addedItems", ()):
+            super().informViewBoundsChanged()
 
     def invalidate(self) -> None:
         # pyqtgraph calls this whenever the points or their symbols change.

@@ -24,6 +24,7 @@ from otm.core import Result
 from otm.core.files.tables import format_number
 from otm.core.model.units import Quantity, UnitSystem
 
+from .pgutil import bounds_never_count
 from .plot_items import Markers
 from .plot_look import (
     CURSOR,
@@ -98,6 +99,7 @@ class SelectionView(QObject):
             line.setZValue(30)
             line.sigPositionChanged.connect(self._on_moved)
             widget.getPlotItem().addItem(line, ignoreBounds=True)
+            bounds_never_count(line)
             self.lines[name] = line
             widget.scene().sigMouseMoved.connect(
                 lambda pos, name=name: self._on_mouse_moved(name, pos))

@@ -33,7 +33,15 @@ from otm.core.model.units import UnitSystem
 from .document import Document
 from .labels import SteadyLabel
 from .legend import add_legend
-from .pgutil import RangeFrame, Span, cache_plot_furniture, set_data, settle, span
+from .pgutil import (
+    RangeFrame,
+    Span,
+    bounds_never_count,
+    cache_plot_furniture,
+    set_data,
+    settle,
+    span,
+)
 from .plot_items import Markers, PointLabels, Polyline, steady_axes
 from .plot_menu import PlotMenu
 from .selection import Selection
@@ -251,6 +259,7 @@ class TrajectoryPanel(QWidget):
         self.max_height_item = _curve(side, [], [], pen=_pen(BLUE, 1.0, Qt.PenStyle.DashLine))
         self.max_height_label = pg.TextItem("", color=BLUE, anchor=(0.0, 0.5))
         side.addItem(self.max_height_label, ignoreBounds=True)
+        bounds_never_count(self.max_height_label)
         self.side_points_item = _curve(side, [], [], pen=None, symbol="o", symbolSize=5,
                                           symbolPen=None, symbolBrush=(40, 40, 40))
         self.side_message = QLabel(side)
@@ -434,13 +443,13 @@ class TrajectoryPanel(QWidget):
                           self.side_slide_item, self.max_height_item, self.ground_item,
                           self.side_points_item)
         overrun = self.overrun if e is not None else None
-        if overrun is None:
-            self.outline_items["overrun"].setData([], [])
-            self.contact_item.setData([], [])
+        if overrun is None:  # mostly none, edit after edit: nothing to set again
+            set_data(self.outline_items["overrun"], [], [])
+            set_data(self.contact_item, [], [])
         else:
-            self.outline_items["overrun"].setData(
-                *self._outline(overrun.vehicle_x, overrun.vehicle_y, overrun.vehicle_yaw))
-            self.contact_item.setData([k * overrun.x], [k * overrun.y])
+            set_data(self.outline_items["overrun"],
+                     *self._outline(overrun.vehicle_x, overrun.vehicle_y, overrun.vehicle_yaw))
+            set_data(self.contact_item, [k * overrun.x], [k * overrun.y])
         if e is None:
             for item in ejection_items:
                 item.setData([], [])
@@ -480,7 +489,9 @@ class TrajectoryPanel(QWidget):
                                span(y_span or [], outline[1], fy, [k * e.rest_y]))
         self.frames["side"].fit(span(along, [rest, 0.0]), span(fz, [0.0, h_max]))
         unit = self._system.label("length")
-        self.max_height_label.setText(f"h_max {h_max:.2f} {unit}")
+        text = f"h_max {h_max:.2f} {unit}"
+        if text != self.max_height_label.toPlainText():  # a new text lays the item out again
+            self.max_height_label.setText(text)
         self.max_height_label.setPos(land, h_max)
 
     # Layout ------------------------------------------------------------------

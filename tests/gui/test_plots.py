@@ -128,6 +128,21 @@ def test_a_selection_made_elsewhere_moves_every_cursor(panel, document, selectio
     assert panel.selection_view.roll_number() is None
 
 
+def test_moving_the_cursors_leaves_every_plots_range_alone(panel, document, selection):
+    # The cursors are added with ignoreBounds: moving them must not make a view
+    # work its auto-range out again (pyqtgraph's items ask for that on every move).
+    views = [panel.plots[name].getViewBox() for name in PLOT_NAMES]
+    panel.grab()
+    assert not any(v._autoRangeNeedsUpdate for v in views)
+    ranges = [v.viewRange() for v in views]
+    selection.select_solution(1, document.result.solutions[1].t)
+    assert panel.selection_view.lines["yaw"].value() == pytest.approx(
+        abs(document.result.solutions[1].roll_number), abs=1e-3)
+    assert not any(v._autoRangeNeedsUpdate for v in views)
+    panel.grab()
+    assert [v.viewRange() for v in views] == ranges
+
+
 def test_dragging_the_cursor_sets_the_selection_time(qtbot, panel, document, selection):
     curves = document.result.curves
     roll = np.abs(curves.roll_number)
@@ -430,7 +445,8 @@ def test_a_band_paints_what_a_fixed_linear_region_paints_and_follows_the_view(qt
     assert ours.grab().toImage() == theirs.grab().toImage()
     rect = band.boundingRect()
     assert (rect.left(), rect.right()) == (2.25, 6.5)
-    assert rect.top() == pytest.approx(5.0) and rect.bottom() == pytest.approx(9.0)
+    assert rect.top() == pytest.approx(5.0)
+    assert rect.bottom() == pytest.approx(9.0)
 
 
 # The project's words and menus -----------------------------------------------------
