@@ -124,7 +124,8 @@ class SelectionView(QObject):
     def set_end(self, end: float) -> None:
         """Keep the lines within 0–``end`` [rolls] and put them at the selection."""
         for line in self.lines.values():
-            line.setBounds((0.0, end))
+            if tuple(line.maxRange) != (0.0, end):  # new bounds move and repaint the line
+                line.setBounds((0.0, end))
         self.place()
 
     def roll_number(self) -> float | None:
