@@ -44,6 +44,12 @@ def _grid(lo: FloatArray, hi: FloatArray) -> FloatArray:
     return lo[:, None] + (hi - lo)[:, None] * STEPS[None, :]
 
 
+def _at(grid: FloatArray, flat: NDArray[np.intp]) -> FloatArray:
+    """The values of a (brackets, points) ``grid`` at indices into it flattened
+    (``take`` costs far less than indexing rows and columns)."""
+    return grid.ravel().take(flat)
+
+
 def _rounds(lo: FloatArray, hi: FloatArray, tolerance: float, shrink: float) -> int:
     width = float(np.max(hi - lo)) if lo.size else 0.0
     if width <= tolerance:
@@ -61,18 +67,19 @@ def root_search(lo: FloatArray, hi: FloatArray,
     lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
     if lo.size == 0:
         return lo
-    rows = np.arange(lo.size)
     rounds = _rounds(lo, hi, tolerance, POINTS - 1)
     if rounds == 0:
         y = yield np.stack([lo, hi], axis=1)
         y_lo, y_hi = y[:, 0], y[:, 1]
-    for _ in range(rounds):
-        x = _grid(lo, hi)
-        y = yield x
-        change = np.signbit(y[:, :-1]) != np.signbit(y[:, 1:])
-        cell = np.argmax(change, axis=1)
-        lo, hi = x[rows, cell], x[rows, cell + 1]
-        y_lo, y_hi = y[rows, cell], y[rows, cell + 1]
+    else:
+        first = np.arange(lo.size) * POINTS  # each bracket's first point in a flat grid
+        for _ in range(rounds):
+            x = _grid(lo, hi)
+            y = yield x
+            sign = np.signbit(y)
+            cell = first + np.argmax(sign[:, :-1] != sign[:, 1:], axis=1)
+            lo, hi = _at(x, cell), _at(x, cell + 1)
+        y_lo, y_hi = _at(y, cell), _at(y, cell + 1)
     with np.errstate(divide="ignore", invalid="ignore"):
         w = np.where(y_lo != y_hi, y_lo / (y_lo - y_hi), 0.5)
     return lo + np.clip(w, 0.0, 1.0) * (hi - lo)
@@ -86,18 +93,18 @@ def minimum_search(lo: FloatArray, hi: FloatArray, tolerance: float
     (−1 for all if no grid was evaluated: x is then the bracket's middle and
     f(x) NaN)."""
     lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
-    rows = np.arange(lo.size)
-    best_x = 0.5 * (lo + hi)
-    best_y = np.full(lo.shape, np.nan)
-    best_at = np.full(lo.shape, -1, dtype=np.intp)
-    for _ in range(_rounds(lo, hi, tolerance, (POINTS - 1) / 2)):
+    rounds = _rounds(lo, hi, tolerance, (POINTS - 1) / 2)
+    if rounds == 0:
+        return 0.5 * (lo + hi), np.full(lo.shape, np.nan), np.full(lo.shape, -1, dtype=np.intp)
+    first = np.arange(lo.size) * POINTS  # each bracket's first point in a flat grid
+    for _ in range(rounds):
         x = _grid(lo, hi)
         y = yield x
         i = np.argmin(y, axis=1)
-        best_x, best_y, best_at = x[rows, i], y[rows, i], rows * POINTS + i
-        lo = x[rows, np.maximum(i - 1, 0)]
-        hi = x[rows, np.minimum(i + 1, POINTS - 1)]
-    return best_x, best_y, best_at
+        best = first + i
+        lo = _at(x, first + np.maximum(i - 1, 0))
+        hi = _at(x, first + np.minimum(i + 1, POINTS - 1))
+    return _at(x, best), _at(y, best), best
 
 
 def run_together(searches: Sequence[Search],

@@ -92,23 +92,39 @@ class Probe:
     offset : signed perpendicular offset [m]; on_segment : the actual POR's
     foot lies on S(t); states : the ejections themselves (a part's states
     are cut from the whole when first asked for: most refinements read
-    only the miss and the offset).
+    only the miss and the offset); :meth:`rest` : the points of rest.
     """
 
-    __slots__ = ("_index", "_states", "miss", "mu_star", "offset", "on_segment")
+    __slots__ = ("_index", "_rests", "_states", "miss", "mu_star", "offset", "on_segment")
 
     def __init__(self, miss: FloatArray, mu_star: FloatArray, offset: FloatArray,
                  on_segment: BoolArray, states: EjectionStates,
-                 index: slice | IntArray | None = None) -> None:
+                 index: slice | IntArray | None = None,
+                 rests: dict[float, tuple[FloatArray, FloatArray]] | None = None) -> None:
         self.miss, self.mu_star, self.offset, self.on_segment = miss, mu_star, offset, on_segment
         self._states, self._index = states, index
+        # The points of rest of ``_states`` (the whole, before ``_index``) per
+        # μ_slide, shared by every part cut from it.
+        self._rests = {} if rests is None else rests
 
     @property
     def states(self) -> EjectionStates:
         """The ejections at the probe's points."""
         if self._index is not None:
-            self._states, self._index = self._states.part(self._index), None
+            self._states, self._index, self._rests = self._states.part(self._index), None, {}
         return self._states
+
+    def rest(self, mu_slide: float) -> tuple[FloatArray, FloatArray]:
+        """The points of rest (x, y) [m] at the probe's points for μ_slide [-]
+        (:meth:`EjectionStates.rest`). Computed once per μ_slide for the whole
+        evaluation this probe is part of: a stage's searches each read it on
+        their own part of one evaluation."""
+        whole = self._rests.get(mu_slide)
+        if whole is None:
+            whole = self._rests[mu_slide] = self._states.rest(mu_slide)
+        if self._index is None:
+            return whole
+        return whole[0][self._index], whole[1][self._index]
 
     @classmethod
     def of(cls, states: EjectionStates, rest_x: Number, rest_y: Number, mu_min: Number,
@@ -121,8 +137,9 @@ class Probe:
 
     def part(self, index: slice | IntArray) -> Probe:
         """The probe at ``index``."""
+        states = self.states
         return Probe(self.miss[index], self.mu_star[index], self.offset[index],
-                     self.on_segment[index], self.states, index)
+                     self.on_segment[index], states, index, self._rests)
 
     @staticmethod
     def join(parts: Sequence[Probe]) -> Probe:
@@ -154,15 +171,25 @@ class Task:
 
 def run_tasks(tasks: Sequence[Task], evaluate: Evaluate) -> list[Any]:
     """Run ``tasks`` in lockstep, one model evaluation per round for all; their results."""
+    # Each grid point's bracket and key, per task and grid shape: a search's grid
+    # keeps its shape from round to round, so they are made once.
+    layouts: dict[tuple[int, tuple[int, ...]], tuple[IntArray, IntArray]] = {}
+
+    def layout(i: int, shape: tuple[int, ...]) -> tuple[IntArray, IntArray]:
+        if (i, shape) not in layouts:
+            rows = np.repeat(np.arange(shape[0]), shape[1])
+            layouts[i, shape] = rows, tasks[i].keys[rows]
+        return layouts[i, shape]
+
     def values(grids: dict[int, FloatArray]) -> dict[int, FloatArray]:
-        rows = {i: np.repeat(np.arange(g.shape[0]), g.shape[1]) for i, g in grids.items()}
-        keys = np.concatenate([tasks[i].keys[rows[i]] for i in grids])
+        rows = {i: layout(i, g.shape) for i, g in grids.items()}
+        keys = np.concatenate([rows[i][1] for i in grids])
         probe = evaluate(keys, np.concatenate([g.ravel() for g in grids.values()]))
         out: dict[int, FloatArray] = {}
         start = 0
         for i, g in grids.items():
             part = probe.part(slice(start, start + g.size))
-            out[i] = np.asarray(tasks[i].value(part, rows[i])).reshape(g.shape)
+            out[i] = np.asarray(tasks[i].value(part, rows[i][0])).reshape(g.shape)
             start += g.size
         return out
 

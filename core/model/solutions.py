@@ -215,7 +215,7 @@ def _series(case: Case, curves: Curves, keep: IntArray, runs: Runs) -> list[Root
 
         def value(p: Probe, _: IntArray, mu: float = mu, axis: int = axis,
                   target: float = target) -> FloatArray:
-            return p.states.rest(mu)[axis] - target
+            return p.rest(mu)[axis] - target
 
         hunts.append(RootHunt(runs, sampled[axis][curve][keep] - target, value))
     return hunts
