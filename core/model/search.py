@@ -34,6 +34,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -205,6 +206,9 @@ class Runs:
     lies at an edge of an admissible window; a run that starts or ends
     elsewhere (a batch's stretch cut out of a window) is not searched beyond
     its end samples, which are only the neighbours of its inner samples.
+
+    :attr:`joined`, :meth:`neighbours` and :meth:`edges` are computed once
+    (every search of the runs asks for them) and are not to be modified.
     """
 
     t: FloatArray
@@ -212,19 +216,27 @@ class Runs:
     first_is_edge: BoolArray
     last_is_edge: BoolArray
 
-    @property
+    @cached_property
     def joined(self) -> BoolArray:
         """Whether samples i and i + 1 are neighbours in one run (length n − 1)."""
         return np.asarray(self.run[1:] == self.run[:-1])
 
     def neighbours(self) -> tuple[BoolArray, BoolArray]:
         """Whether each sample has a neighbour before it and after it in its run."""
-        j = self.joined
-        return np.concatenate([[False], j]), np.concatenate([j, [False]])
+        return self._neighbours
 
     def edges(self) -> tuple[BoolArray, BoolArray]:
         """Whether each sample is its run's first (last) and at a window's edge."""
-        before, after = self.neighbours()
+        return self._edges
+
+    @cached_property
+    def _neighbours(self) -> tuple[BoolArray, BoolArray]:
+        j = self.joined
+        return np.concatenate([[False], j]), np.concatenate([j, [False]])
+
+    @cached_property
+    def _edges(self) -> tuple[BoolArray, BoolArray]:
+        before, after = self._neighbours
         return ~before & self.first_is_edge[self.run], ~after & self.last_is_edge[self.run]
 
 
