@@ -48,11 +48,17 @@ def run_app(path: str | None = None) -> int:
 
     window = MainWindow()
     window.show()
+    window.document.solver.settle(FIRST_PAINT_WAIT)
     show_soon(window, Path(path) if path else None)
     if os.environ.get(QUIT_WHEN_SHOWN) == "1":
         _quit_when_shown(app, window)
     return app.exec()
 
+
+FIRST_PAINT_WAIT = 0.15
+"""How long [s] a window just shown waits for the example's first solve before
+its first paint, so that it paints once, solved (the solve is mostly done by
+then; a slower one comes a paint later, as any slow solve does)."""
 
 QUIT_WHEN_SHOWN = "OTM_QUIT_WHEN_SHOWN"
 """With this variable set to 1 the program quits as soon as its window shows a

@@ -130,6 +130,21 @@ class Solver(QObject):
             return
         self._start(case)
 
+    def settle(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` [s] for the running solve and report its result
+        now, not when the event loop next runs; True if it came (or none ran).
+
+        A window just shown waits so for its first solve, which the window's
+        building left nearly done: its first paint then shows the solved case,
+        not the empty views and then, a paint later, the case."""
+        job = self._job
+        if job is None:
+            return True
+        if not job.done.wait(timeout) or job is not self._job:
+            return job is not self._job
+        self._finish(job)
+        return True
+
     def cancel(self) -> None:
         """Stop the running solve and forget the waiting request (the case
         has problems now, or the window closes); nothing more is reported."""

@@ -72,7 +72,9 @@ def admissible_windows(model: EjectionModel) -> list[tuple[float, float]]:
     which, k = np.nonzero((angles[:, None] > lo[None, :]) & (angles[:, None] < hi[None, :]))
     crossings = ta[k] + (angles[which] - ra[k]) / (rb[k] - ra[k]) * (tb[k] - ta[k])
     edges = np.concatenate([[0.0, veh.roll_time], crossings, veh.t])
-    cuts = np.unique(np.clip(edges, 0.0, veh.roll_time))
+    cuts = np.sort(np.clip(edges, 0.0, veh.roll_time))
+    # np.unique would do, but its first call imports numpy.ma (~15 ms at start).
+    cuts = cuts[np.concatenate([[True], cuts[1:] != cuts[:-1]])]
     mids = 0.5 * (cuts[:-1] + cuts[1:])
     inside = model.admissible(mids)
     windows: list[tuple[float, float]] = []

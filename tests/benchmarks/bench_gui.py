@@ -14,10 +14,11 @@ result); it prints how many results were there when the edit returned.
 With ``--baselines DIR``, a folder holding ``start_baseline.py`` (a bare
 PySide6 window with one pyqtgraph plot, timed as a whole process) and
 ``redraw_baseline.py`` (six bare pyqtgraph views redrawn, ``--tuned W H``),
-each of the application's starts is paired with a start of the baseline and
-the edits are followed by the baseline's redraw at the window's size: the
-ratios printed (the median of the pairs' ratios for the start) hold on a
-busy machine, where the milliseconds do not.
+each of the application's starts is paired with a start of the baseline, and
+each run's edits with a run of the baseline's redraw at the window's size
+right after them: the ratios printed (the median of the pairs' ratios) hold
+on a busy machine, and on one whose speed drifts from minute to minute, where
+the milliseconds do not.
 
 Runs offscreen unless QT_QPA_PLATFORM says otherwise, with settings of its
 own (a fresh XDG_CONFIG_HOME), so the window has its first-start layout and
@@ -48,8 +49,10 @@ from otm.gui.app import make_app
 app = make_app()
 from otm.gui.main_window import MainWindow
 from PySide6.QtCore import QEventLoop
+from otm.gui.app import FIRST_PAINT_WAIT
 window = MainWindow()
 window.show()
+window.document.solver.settle(FIRST_PAINT_WAIT)  # as the otm command does
 doc = window.document  # its solver decides, as for a user, where each edit is solved
 while doc.result is None or doc.result.case is not doc.case:
     app.processEvents(QEventLoop.ProcessEventsFlag.WaitForMoreEvents)
@@ -120,6 +123,7 @@ def main() -> None:
     views = at_once = counted = 0
     size = "?"
     base_starts: list[float] = []
+    base_redraws: list[float] = []
     for run in range(args.runs + 1):
         if args.baselines is not None and run > 0:
             base_starts.append(_baseline_start(args.baselines / "start_baseline.py", env))
@@ -143,6 +147,9 @@ def main() -> None:
                 size = "×".join(rest)
         if proc.wait() != 0:
             raise SystemExit("the application failed")
+        if args.baselines is not None and run > 0:  # the redraw beside each run's edits
+            base_redraws.append(_baseline_redraw(args.baselines / "redraw_baseline.py", env,
+                                                 size))
     print(f"cold start to the window showing the solved example: median "
           f"{statistics.median(starts):.2f} s (runs: {', '.join(f'{s:.2f}' for s in starts)})")
     if base_starts:
@@ -156,10 +163,11 @@ def main() -> None:
           f"{', '.join(f'{e * 1e3:.1f}' for e in edits)}); of which the edit handled "
           f"before the paint: {statistics.median(wholes) * 1e3:.1f} ms; solved within the "
           f"edit (its result there when it returned) for {at_once} of {counted} edits")
-    if args.baselines is not None:
-        redraw = _baseline_redraw(args.baselines / "redraw_baseline.py", env, size)
-        print(f"  tuned redraw baseline at {size}: median {redraw * 1e3:.1f} ms; ratio "
-              f"{statistics.median(edits) / redraw:.2f} (target ≤ 0.2)")
+    if base_redraws:
+        ratio = statistics.median(e / b for e, b in zip(edits[1:], base_redraws, strict=True))
+        print(f"  tuned redraw baseline at {size}: median "
+              f"{statistics.median(base_redraws) * 1e3:.1f} ms; ratio {ratio:.2f} (median of "
+              f"{len(base_redraws)} runs, each beside its own edits; target ≤ 0.2)")
     print(f"peak memory: {rss / 1024:.0f} MB")
 
 

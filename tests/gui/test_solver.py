@@ -229,3 +229,28 @@ def test_an_edit_that_gives_the_case_problems_stops_the_running_solve(qtbot, exa
     assert held.stopped == [slow]
     assert document.result is before
     assert document.stale
+
+
+def test_settle_reports_a_running_solve_at_once_or_gives_up_after_its_timeout(
+        qtbot, example_case, monkeypatch, held):
+    # As at start-up: the window's first solve is not waited for; the window,
+    # once shown, settles it so that its first paint shows the solved case.
+    monkeypatch.setattr(solver_module, "DEFAULT_WAIT", 0.0)
+    held.hold(example_case)
+    document = Document(example_case)
+    assert document.result is None
+    assert document.busy
+    assert not document.solver.settle(0.05)  # still held: given up, nothing reported
+    assert document.result is None
+    held.release()
+    shown = []
+    document.result_changed.connect(shown.append)
+    assert document.solver.settle(10.0)
+    # Reported within the call, before any turn of the event loop.
+    assert len(shown) == 1
+    assert document.result is shown[0]
+    assert document.result.case is document.case
+    assert not document.busy
+    qtbot.wait(50)  # the worker's own report comes later and is dropped
+    assert len(shown) == 1
+    assert document.solver.settle(0.0)  # nothing running
