@@ -40,7 +40,7 @@ def bounds_never_count(item: pg.GraphicsObject) -> None:
     again before the next paint, although an item added with ``ignoreBounds``
     never counts in it: every edit that moved the cursors did so in every plot.
     """
-    item.informViewBoundsChanged = _nothing  # type: ignore[method-assign]
+    item.informViewBoundsChanged = _nothing
 
 
 def _nothing() -> None:

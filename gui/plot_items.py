@@ -11,6 +11,7 @@ their bounds (:class:`SteadyAxis`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Final, cast
 
 import numpy as np
@@ -103,7 +104,7 @@ class Band(pg.GraphicsObject):
         """The band's ends (lo, hi) [x units], lo ≤ hi."""
         return self._region
 
-    def setRegion(self, region: tuple[float, float]) -> None:  # noqa: N802
+    def setRegion(self, region: Sequence[float]) -> None:  # noqa: N802
         """Span the band from one x to the other (in either order)."""
         lo, hi = sorted((float(region[0]), float(region[1])))
         if (lo, hi) == self._region:
