@@ -155,8 +155,21 @@ class SteadyAxis(pg.AxisItem):
 
     def __init__(self, orientation: str, **options: object) -> None:
         self._rect: QRectF | None = None
+        self._label_html: str | None = None
         super().__init__(orientation, **options)
         self.geometryChanged.connect(self._forget)
+
+    def _updateLabel(self) -> None:  # noqa: N802 (pyqtgraph's name)
+        # pyqtgraph sets the label's text again on every new range (for an SI
+        # prefix) and every new pen; laying the same text out again costs a
+        # tenth of a millisecond each time, some 250 times while a window is built.
+        html = self.labelString()
+        if html != self._label_html:
+            self._label_html = html
+            self.label.setHtml(html)
+        self._adjustSize()
+        self.picture = None
+        self.update()
 
     def _forget(self) -> None:
         self._rect = None

@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 import pyqtgraph as pg
-import pyqtgraph.exporters
 from numpy.typing import NDArray
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QAction, QKeySequence, QPainter, QShortcut
@@ -90,19 +89,21 @@ class PlotMenu:
 
     def export(self, path: Path) -> None:
         """Write the plot to ``path``: PNG or SVG by pyqtgraph's exporters, or its curves as CSV."""
+        from pyqtgraph import exporters  # only when asked for: about 8 ms at start-up otherwise
+
         suffix = path.suffix.lower()
         item = self.widget.getPlotItem()
         if suffix == ".csv" and self.columns is not None:
             write_csv(path, self.columns())
         elif suffix == ".svg":
             try:
-                pg.exporters.SVGExporter(item).export(str(path))
+                exporters.SVGExporter(item).export(str(path))
             except ValueError:
                 # pyqtgraph 0.14 cannot read back the paths newer Qt writes
                 # ("M x y" without a comma): draw the plot into an SVG with Qt.
                 self._svg_by_qt(path)
         else:
-            exporter = pg.exporters.ImageExporter(item)
+            exporter = exporters.ImageExporter(item)
             exporter.parameters()["width"] = max(int(item.sceneBoundingRect().width() * 2), 800)
             exporter.export(str(path))
 
