@@ -1,11 +1,12 @@
 """Solving the case as it is edited, without the window ever waiting on a solve.
 
 Every solve runs on a worker thread. The edit that asked for it waits for it
-up to ``wait`` seconds (one frame by default): a typical case solves in a few
+up to ``wait`` seconds (two frames by default): a typical case solves in a few
 milliseconds, so its result is there when the edit returns and the plots
-follow the edit in the same frame. A slower solve goes on alone and its
-result comes later (``busy`` is true meanwhile); once solves are typically
-slower than ``wait``, edits no longer wait for them at all.
+follow the edit in one paint. A slower solve goes on alone and its result
+comes later (``busy`` is true meanwhile); once solves are typically slower
+than ``wait``, edits no longer wait for them at all, and the window paints
+the edit, then its result.
 
 A newer request supersedes the running solve: that solve is stopped (an
 exception raised in its thread the next time it runs Python code) and its
@@ -29,11 +30,14 @@ from otm.core import Case, CaseError, Problem, solve
 from .relay import relay
 
 FRAME = 0.016
-"""One frame [s]: how long an edit waits for its solve in the application."""
+"""One frame [s] of a 60 Hz screen."""
 
-DEFAULT_WAIT = FRAME
-"""The ``wait`` of a Solver made without one (the tests make it ``math.inf``, so
-that a result never depends on the machine's speed)."""
+DEFAULT_WAIT = 2 * FRAME
+"""How long an edit waits for its solve in the application, the ``wait`` of a
+Solver made without one: two frames, so that on a slow or busy machine, where
+the paper case takes more than a frame to solve, an edit still waits for its
+result and paints once, not twice (the tests make it ``math.inf``, so that a
+result never depends on the machine's speed)."""
 
 
 class Superseded(BaseException):  # like KeyboardInterrupt: not an error
