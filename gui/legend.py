@@ -91,6 +91,14 @@ class Legend(pg.GraphicsWidgetAnchor, pg.GraphicsWidget):
         self._cells: list[tuple[QPointF, LegendEntry]] = []
         self.lay_out()
 
+    def setGeometry(self, rect: QRectF) -> None:  # noqa: N802 (Qt's name)
+        # On whole pixels: the legend is drawn from a device-coordinate cache,
+        # which Qt reuses after a move; made at a fractional place, the text's
+        # antialiasing would depend on where the layout first put the legend.
+        if getattr(self, "offset", None) is None:  # placed by a layout (not anchored)
+            rect = QRectF(QPointF(round(rect.x()), round(rect.y())), rect.size())
+        super().setGeometry(rect)
+
     # PlotItem's and LegendItem's interface ------------------------------------
     def addItem(self, item: Any, name: str) -> None:  # noqa: N802 (pyqtgraph's name)
         """List ``item`` (a curve, markers or line with ``opts``) as ``name``."""

@@ -517,3 +517,14 @@ def test_ranges_follow_the_data_back_after_undo(qtbot, panel, document):
     panel.grab()
     for name in PLOT_NAMES:
         assert panel.plots[name].getPlotItem().vb.viewRange()[0] == pytest.approx([x0, x1])
+
+
+def test_the_legends_stand_on_whole_pixels(panel):
+    # A legend is drawn from a device-coordinate cache that Qt reuses after a
+    # move: on a fractional place its text's antialiasing would depend on where
+    # the layout first put it, and two starts would not draw the same pixels.
+    panel.resize(913, 657)  # a size whose layout falls between pixels
+    panel.grab()
+    for name, legend in panel.legends.items():
+        pos = legend.scenePos()
+        assert (pos.x(), pos.y()) == (round(pos.x()), round(pos.y())), name
