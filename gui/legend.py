@@ -95,7 +95,9 @@ class Legend(pg.GraphicsWidgetAnchor, pg.GraphicsWidget):
         # On whole pixels: the legend is drawn from a device-coordinate cache,
         # which Qt reuses after a move; made at a fractional place, the text's
         # antialiasing would depend on where the layout first put the legend.
-        if getattr(self, "offset", None) is None:  # placed by a layout (not anchored)
+        # Placed by a layout, not anchored (``offset`` is not set yet while the
+        # base class is built, which sets a geometry too).
+        if getattr(self, "offset", None) is None:
             rect = QRectF(QPointF(round(rect.x()), round(rect.y())), rect.size())
         super().setGeometry(rect)
 

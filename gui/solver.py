@@ -144,8 +144,9 @@ class Solver(QObject):
         job = self._job
         if job is None:
             return True
-        if not job.done.wait(timeout) or job is not self._job:
-            return job is not self._job
+        if not job.done.wait(timeout):
+            return False
+        # Its report to this thread waits for the event loop, which this call holds.
         self._finish(job)
         return True
 
